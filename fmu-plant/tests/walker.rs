@@ -383,7 +383,11 @@ struct KnownAnswer {
 /// 6-40 against the group's curves.
 fn known_answer(group: Group) -> KnownAnswer {
     let curve = schwartz_of(group, "angle", "ankle");
-    let mut sim = walker(&[("gait_pattern", group.pattern)]);
+    // SET="name=value,..." (exploration only) overrides plant parameters.
+    let overrides = env_overrides();
+    let mut all = vec![("gait_pattern", group.pattern)];
+    all.extend(overrides.iter().map(|(k, v)| (k.as_str(), *v)));
+    let mut sim = walker(&all);
     let rows = walk(&mut sim, 60.0, biological_ankle);
     assert!(!fell(&rows), "fell");
     let (ankle, _) = summary(
@@ -402,7 +406,18 @@ fn known_answer(group: Group) -> KnownAnswer {
         .count();
     let st = strides(&rows);
     let sel = &st[6..40.min(st.len() - 1)];
-    let stance = mean(&sel.iter().map(|s| contact_events(s).0).collect::<Vec<_>>());
+    let foot_off = mean(&sel.iter().map(|s| contact_events(s).0).collect::<Vec<_>>());
+    // The stance fraction is the share of the stride in contact: a heel strike late or early
+    // against the phase counts, not only the foot off.
+    let stance = mean(&sel.iter().map(|s| stance_fraction(s)).collect::<Vec<_>>());
+    let heel_strike = mean(
+        &sel.iter()
+            .map(|s| {
+                let first = s.iter().find(|r| r.grf_y >= 20.0).map_or(1.0, |r| r.phase);
+                if s[0].grf_y >= 20.0 { 0.0 } else { first }
+            })
+            .collect::<Vec<_>>(),
+    );
     // Plantarflexion while in contact: from the stance maximum to the last contact sample.
     let plantarflexion = mean(
         &sel.iter()
@@ -425,7 +440,7 @@ fn known_answer(group: Group) -> KnownAnswer {
         .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
     let valley = grf[p1..=p2].iter().cloned().fold(f64::MAX, f64::min);
     println!(
-        "  known answer ({}): {within} of 50 ankle bins within 2 SD; stance (foot off) {stance:.4} vs {} ({:+.1} %); plantarflexion in contact before toe off {plantarflexion:.1} deg; grf humps {h1:.2} @ {p1} % and {h2:.2} @ {p2} %, valley {valley:.2}",
+        "  known answer ({}): {within} of 50 ankle bins within 2 SD; stance {stance:.4} vs {} ({:+.1} %; foot off {foot_off:.4}, contact from {heel_strike:.3}); plantarflexion in contact before toe off {plantarflexion:.1} deg; grf humps {h1:.2} @ {p1} % and {h2:.2} @ {p2} %, valley {valley:.2}",
         group.name,
         group.stance,
         100.0 * (stance / group.stance - 1.0)
@@ -439,7 +454,8 @@ fn known_answer(group: Group) -> KnownAnswer {
 }
 
 /// Known answer: the walker walks 60 s with the biological ankle; its ankle stays within 2 SD of
-/// Schwartz VerySlow, it leaves the belt near VerySlow's foot off after plantarflexing in contact,
+/// Schwartz VerySlow, it is on the belt for VerySlow's stance fraction (the share of the stride
+/// in contact, so a heel strike off the phase's 0 counts) and plantarflexes in contact,
 /// and the stride-average vertical GRF has a loading hump (0-25 %) and a late-stance maximum
 /// (35-65 %) in [1.0, 1.35] BW with a valley below both.
 #[test]
@@ -448,10 +464,10 @@ fn walker_with_a_biological_ankle_matches_the_very_slow_known_answer() {
 }
 
 /// The same on the Slow group's pattern (`gait_pattern = 2`), the group matching the demo's
-/// 0.7 m/s at 1.70 m. Not met yet: 50 of 50 ankle bins and foot off 0.6485 (+4.6 %) pass, but
-/// the stride-average GRF oscillates (1.56 BW at 10 %, 0.41 at 18 %, 1.59 at 28 %), the body
-/// bouncing on the intact leg over Slow's shorter double support (fmu-plant/README.md,
-/// *Walker*).
+/// 0.7 m/s at 1.70 m. Not met: 50 of 50 ankle bins pass, but the stance is 0.6677 (+7.7 %) and
+/// the stride-average GRF oscillates (1.54 BW at 10 %, 0.43 at 20 %, 1.53 at 28 %), the body
+/// dropped by the intact leg over Slow's shorter double support and ringing on the prosthesis
+/// (fmu-plant/README.md, *Walker*, with the variants tried).
 #[test]
 #[ignore]
 fn walker_with_a_biological_ankle_matches_the_slow_known_answer() {
