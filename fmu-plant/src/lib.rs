@@ -20,6 +20,7 @@ pub mod dynamics;
 pub mod gait_reference;
 pub mod integrator;
 pub mod plant;
+pub mod pose;
 pub mod stops;
 pub mod support;
 pub mod system;
