@@ -19,6 +19,7 @@ pub mod drive;
 pub mod dynamics;
 pub mod gait_reference;
 pub mod integrator;
+pub mod opensim;
 pub mod plant;
 pub mod pose;
 pub mod stops;

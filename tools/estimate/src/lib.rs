@@ -15,6 +15,7 @@ pub mod output;
 pub mod plot;
 pub mod qp;
 pub mod search;
+pub mod storage;
 
 use std::time::Instant;
 

@@ -11,7 +11,7 @@ mod plot;
 mod report;
 mod simulate;
 mod summary;
-mod table;
+pub(crate) mod table;
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -126,11 +126,32 @@ pub fn run(args: Args) -> Result<()> {
         .collect();
     let png = args.out.join("gait_cycle.png");
     plot::gait_cycle_png(&png, &series)?;
+    export_opensim(&args, cycles.keys())?;
     println!(
         "\nwrote {}, {}, {}",
         args.out.join("summary.json").display(),
         args.out.join("gait_cycle.csv").display(),
         png.display()
+    );
+    Ok(())
+}
+
+/// Each set's run as OpenSim files in `OUT/opensim/` (crate::opensim): the model with the
+/// protocol's body, its motion and ground reaction.
+fn export_opensim<'a>(args: &Args, sets: impl Iterator<Item = &'a String>) -> Result<()> {
+    let mut params = vec![
+        format!("plant.body_mass={BODY_MASS}"),
+        format!("plant.body_height={BODY_HEIGHT}"),
+    ];
+    params.extend(args.params.iter().cloned());
+    let dir = args.out.join("opensim");
+    for set in sets {
+        crate::opensim::export_run(&results_path(&args.out, set), &params, &dir, set)
+            .with_context(|| format!("OpenSim export of set {set}"))?;
+    }
+    println!(
+        "wrote OpenSim model, motion and ground reaction of each set to {}",
+        dir.display()
     );
     Ok(())
 }

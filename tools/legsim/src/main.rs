@@ -7,6 +7,7 @@ mod demo;
 mod device;
 mod estimate;
 mod info;
+mod opensim;
 mod package;
 mod plant_server;
 mod run;

@@ -39,6 +39,11 @@ pub struct Args {
     /// The result CSV (default: standard output).
     #[arg(long, value_name = "FILE.csv")]
     pub out: Option<PathBuf>,
+    /// Also write the run as OpenSim files into DIR: the plant's model (STEM.osim), its motion
+    /// (STEM_motion.mot) and ground reaction (STEM_grf.mot, STEM_grf.xml), STEM the stem of
+    /// --out (which it needs).
+    #[arg(long, value_name = "DIR", requires = "out")]
+    pub opensim: Option<PathBuf>,
     /// Print the FMUs' log messages to stderr as they arrive.
     #[arg(long)]
     pub verbose: bool,
@@ -105,6 +110,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             summary.stop_time,
             summary.step,
             path.display()
+        );
+    }
+    if let (Some(dir), Some(out)) = (&args.opensim, &args.out) {
+        let stem = out
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("run")
+            .to_owned();
+        let w = crate::opensim::export_run(out, &args.params, dir, &stem)?;
+        eprintln!(
+            "legsim run: OpenSim model {}, motion {}, ground reaction {} ({})",
+            w.model.display(),
+            w.motion.display(),
+            w.loads.display(),
+            w.loads_description.display()
         );
     }
     if options.rollback.is_some() {

@@ -54,6 +54,11 @@ impl Table {
         self.len() == 0
     }
 
+    /// The column names, `time` first.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
     pub fn get(&self, name: &str) -> Option<&[f64]> {
         let index = self.names.iter().position(|n| n == name)?;
         Some(&self.columns[index])

@@ -1,0 +1,248 @@
+//! OpenSim files of a run: the plant as a model (`.osim`), its motion (`_motion.mot`) and its
+//! ground reaction as external loads on the foot (`_grf.mot` with `_grf.xml`), written from a
+//! results CSV by `legsim run --opensim DIR` and `legsim demo` (prosthesis_plant::opensim has
+//! the model, its coordinates and the loads).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use fmi2::Model as _;
+use legsim_estimate::storage::Storage;
+use prosthesis_plant::Plant;
+use prosthesis_plant::opensim as osim;
+use prosthesis_plant::pose::Configuration;
+use prosthesis_plant::system::Physics;
+
+use crate::demo::table::Table;
+
+/// The plant outputs the export reads from the results.
+const COLUMNS: [&str; 9] = [
+    "hip_x",
+    "hip_height",
+    "socket_compression",
+    "thigh_angle",
+    "knee_angle",
+    "ankle_angle",
+    "heel_force",
+    "toe_force",
+    "grf_x",
+];
+
+/// The files one export wrote.
+#[derive(Debug, Clone)]
+pub struct Written {
+    pub model: PathBuf,
+    pub motion: PathBuf,
+    pub loads: PathBuf,
+    pub loads_description: PathBuf,
+}
+
+/// Writes `DIR/STEM.osim`, `STEM_motion.mot`, `STEM_grf.mot` and `STEM_grf.xml` from the
+/// results CSV `results`. The plant instance is the one whose outputs the CSV holds
+/// (`INSTANCE.socket_compression`); `params` are the run's `INSTANCE.NAME=VALUE` overrides, of
+/// which the plant's configure the model (body mass and height, segment overrides).
+pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> Result<Written> {
+    let table = Table::read_csv(results)?;
+    let instance = plant_instance(&table)
+        .with_context(|| format!("{}: no plant outputs to export", results.display()))?;
+    let physics = configured_plant(&instance, params)?.physics_of_parameters();
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let written = Written {
+        model: dir.join(format!("{stem}.osim")),
+        motion: dir.join(format!("{stem}_motion.mot")),
+        loads: dir.join(format!("{stem}_grf.mot")),
+        loads_description: dir.join(format!("{stem}_grf.xml")),
+    };
+    let columns = read_columns(&table, &instance, results)?;
+    let loads_name = written
+        .loads
+        .file_name()
+        .and_then(|n| n.to_str())
+        .context("external-loads file name")?
+        .to_owned();
+    write(
+        &written.model,
+        &osim::model_xml(&physics, &format!("legsim_{stem}")),
+    )?;
+    write(&written.motion, &motion(&columns).to_text())?;
+    write(&written.loads, &loads(&columns, &physics).to_text())?;
+    write(
+        &written.loads_description,
+        &osim::external_loads_xml(&loads_name),
+    )?;
+    Ok(written)
+}
+
+/// The instance prefix whose plant outputs the table records.
+fn plant_instance(table: &Table) -> Result<String> {
+    let found: Vec<&str> = table
+        .names()
+        .iter()
+        .filter_map(|n| n.strip_suffix(".socket_compression"))
+        .collect();
+    match found.as_slice() {
+        [one] => Ok((*one).to_owned()),
+        [] => bail!("no column `INSTANCE.socket_compression`: record the plant's outputs"),
+        many => bail!(
+            "several plant instances ({}): export one run per plant",
+            many.join(", ")
+        ),
+    }
+}
+
+/// A plant configured with the run's overrides of `instance` (others are not the plant's).
+fn configured_plant(instance: &str, params: &[String]) -> Result<Plant> {
+    let mut plant = Plant::new(None);
+    let info = Plant::info();
+    let prefix = format!("{instance}.");
+    for p in params {
+        let Some((name, value)) = p.strip_prefix(&prefix).and_then(|r| r.split_once('=')) else {
+            continue;
+        };
+        let Some(vr) = info.value_reference(name) else {
+            continue;
+        };
+        let Ok(value) = value.trim().parse::<f64>() else {
+            continue;
+        };
+        if let Some(set) = info.variables[vr as usize].set {
+            set(&mut plant, value)
+                .map_err(anyhow::Error::msg)
+                .with_context(|| format!("--param {p}"))?;
+        }
+    }
+    Ok(plant)
+}
+
+/// The recorded columns the export needs, `time` first, in [`COLUMNS`] order.
+struct Columns<'a> {
+    time: &'a [f64],
+    values: Vec<&'a [f64]>,
+}
+
+fn read_columns<'a>(table: &'a Table, instance: &str, results: &Path) -> Result<Columns<'a>> {
+    let time = table.require("time")?;
+    let values = COLUMNS
+        .iter()
+        .map(|c| table.require(&format!("{instance}.{c}")))
+        .collect::<Result<Vec<_>>>()
+        .with_context(|| format!("{}: the OpenSim export needs it", results.display()))?;
+    Ok(Columns { time, values })
+}
+
+fn configuration(c: &Columns, row: usize) -> Configuration {
+    Configuration {
+        hip_x: c.values[0][row],
+        hip_height: c.values[1][row],
+        socket_compression: c.values[2][row],
+        thigh_angle: c.values[3][row],
+        knee_angle: c.values[4][row],
+        ankle_angle: c.values[5][row],
+    }
+}
+
+/// The coordinates over time, rotations in degrees (`inDegrees=yes`).
+fn motion(c: &Columns) -> Storage {
+    Storage {
+        name: "Coordinates".into(),
+        in_degrees: true,
+        labels: std::iter::once("time")
+            .chain(osim::COORDINATES)
+            .map(str::to_owned)
+            .collect(),
+        rows: (0..c.time.len())
+            .map(|i| {
+                std::iter::once(c.time[i])
+                    .chain(osim::coordinates(&configuration(c, i)))
+                    .collect()
+            })
+            .collect(),
+    }
+}
+
+/// The ground reaction on the foot's heel and toe points over time.
+fn loads(c: &Columns, physics: &Physics) -> Storage {
+    Storage {
+        name: "ground_reaction".into(),
+        in_degrees: false,
+        labels: std::iter::once("time".to_owned())
+            .chain(osim::ground_reaction_labels())
+            .collect(),
+        rows: (0..c.time.len())
+            .map(|i| {
+                std::iter::once(c.time[i])
+                    .chain(osim::ground_reaction(
+                        physics,
+                        c.values[6][i],
+                        c.values[7][i],
+                        c.values[8][i],
+                    ))
+                    .collect()
+            })
+            .collect(),
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    legsim_cosim::output::write_atomic(path, text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn results_csv(dir: &Path) -> PathBuf {
+        let mut text = String::from("time");
+        for c in COLUMNS {
+            text.push_str(&format!(",plant.{c}"));
+        }
+        text.push_str(",controller.ankle_torque\n");
+        for i in 0..3 {
+            let t = i as f64 * 0.001;
+            text.push_str(&format!(
+                "{t},0.0,0.9,0.005,{},0.1,-0.05,300,100,-40,12\n",
+                std::f64::consts::FRAC_PI_2 + 0.2
+            ));
+        }
+        let path = dir.join("results.csv");
+        std::fs::write(&path, text).unwrap();
+        path
+    }
+
+    #[test]
+    fn writes_the_model_the_motion_in_degrees_and_the_loads() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = results_csv(dir.path());
+        let w = export_run(&csv, &["plant.body_mass=80".into()], dir.path(), "A").unwrap();
+        let motion = Storage::parse(&std::fs::read_to_string(&w.motion).unwrap()).unwrap();
+        assert!(motion.in_degrees);
+        let hip = motion.column("hip_flexion_r").unwrap();
+        assert!((hip[0] - 0.2f64.to_degrees()).abs() < 1e-9);
+        assert!((motion.column("ankle_angle_r").unwrap()[1] + 0.05f64.to_degrees()).abs() < 1e-9);
+        let loads = Storage::parse(&std::fs::read_to_string(&w.loads).unwrap()).unwrap();
+        assert_eq!(loads.column("heel_r_force_vy").unwrap()[0], 300.0);
+        assert_eq!(loads.column("toe_r_force_vx").unwrap()[0], -10.0);
+        let xml = std::fs::read_to_string(&w.loads_description).unwrap();
+        assert!(xml.contains("<datafile>A_grf.mot</datafile>"));
+        // The body mass override reaches the model: 80 kg in all.
+        let model = std::fs::read_to_string(&w.model).unwrap();
+        let total: f64 = model
+            .split("<mass>")
+            .skip(1)
+            .map(|r| r[..r.find('<').unwrap()].parse::<f64>().unwrap())
+            .sum();
+        assert!((total - 80.0).abs() < 1e-9, "{total}");
+    }
+
+    #[test]
+    fn a_missing_output_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("results.csv");
+        std::fs::write(&path, "time,plant.socket_compression\n0,0\n").unwrap();
+        let e = export_run(&path, &[], dir.path(), "A").unwrap_err();
+        assert!(format!("{e:#}").contains("plant.hip_x"), "{e:#}");
+        std::fs::write(&path, "time,plant.ankle_angle\n0,0\n").unwrap();
+        let e = export_run(&path, &[], dir.path(), "A").unwrap_err();
+        assert!(format!("{e:#}").contains("socket_compression"), "{e:#}");
+    }
+}
