@@ -14,6 +14,7 @@ files (`--opensim`); then:
 """
 
 import csv
+import json
 import os
 import pathlib
 import subprocess
@@ -123,3 +124,55 @@ def test_inverse_dynamics_gives_back_the_ankle_torque(exported):
     assert np.percentile(np.abs(error), 99) < 1.5
     without_rotor = moment - np.interp(t_id, t, on_foot)
     assert np.sqrt(np.mean(without_rotor ** 2)) > 2 * rms
+
+
+def test_an_opensim_storage_round_trips_through_estimate_as_the_csv_does(legsim, tmp_path):
+    """A known stride (Winter's ankle angle and moment, the estimator's own reference data) is
+    written once as the generic CSV and once by OpenSim's STOFileAdapter as inverse-kinematics
+    and inverse-dynamics results: three strides in time, the angle in degrees (inDegrees=yes),
+    the moment as OpenSim's generalized force (dorsiflexion positive, so minus the contract's
+    plantarflexor-positive torque), cut at --events. Both give the same estimate."""
+    period = 1.2
+    with open(pathlib.Path(__file__).resolve().parents[2] / "data"
+              / "winter2009_reference_every3.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    n = len(rows) - 1  # the last row is the next heel strike, the first again
+    fraction = np.arange(n) / n
+    angle = np.radians([float(r["ankle_deg"]) for r in rows[:n]])
+    # Winter's moment on the foot, plantarflexor negative: the contract's torque is minus it.
+    torque = -np.array([float(r["ankle_moment_on_foot_Nm"]) for r in rows[:n]])
+    generic = tmp_path / "stride.csv"
+    with open(generic, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["gait_fraction", "angle", "torque"])
+        w.writerows(zip(fraction, angle, torque))
+
+    table = osim.TimeSeriesTable()
+    table.setColumnLabels(osim.StdVectorString(["ankle_angle_r", "ankle_angle_r_moment"]))
+    for stride in range(3):
+        for k in range(n):
+            table.appendRow((stride + fraction[k]) * period,
+                            osim.RowVector([float(np.degrees(angle[k])), float(-torque[k])]))
+    table.appendRow(3 * period, osim.RowVector([float(np.degrees(angle[0])), float(-torque[0])]))
+    table.addTableMetaDataString("inDegrees", "yes")
+    sto = tmp_path / "inverse_dynamics.sto"
+    osim.STOFileAdapter.write(table, str(sto))
+
+    def estimate(*args):
+        out = tmp_path / f"{args[1].replace('.', '_')}.json"
+        subprocess.run([str(legsim), "estimate", *args, "--set", "B", "--no-plot",
+                        "--out", str(out)], check=True, capture_output=True)
+        return json.loads(out.read_text())
+
+    from_csv = estimate("--data", str(generic), "--stride-period", repr(period))
+    events = ",".join(repr(s * period) for s in range(4))
+    from_sto = estimate("--data", str(sto), "--events", events)
+    assert from_sto["status"] == from_csv["status"]
+    assert from_sto["n_samples"] == from_csv["n_samples"]
+    # The angle goes to degrees and back (a change in the last bits), and the stance
+    # polynomials' coefficients are ill-conditioned (that rounding moves the 4th-order damping
+    # coefficients by up to 2e-6 relative): the fit agrees to 1e-6, the coefficients to 1e-4.
+    for key in ("cost", "rmse", "r2", "theta_eq"):
+        assert np.allclose(from_sto[key], from_csv[key], rtol=1e-6, atol=1e-9), key
+    for key in ("k", "d"):
+        assert np.allclose(from_sto[key], from_csv[key], rtol=1e-4, atol=1e-6), key

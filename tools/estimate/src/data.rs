@@ -1,4 +1,5 @@
-//! Gait data readers: a generic CSV, Winter's reference stride and the Schwartz normative data.
+//! Gait data readers: a generic CSV, Winter's reference stride, the Schwartz normative data and
+//! OpenSim's inverse-kinematics and inverse-dynamics results ([`crate::opensim`]).
 //!
 //! All readers produce one stride in the contract's units (rad, rad/s, N.m, gait fraction) and
 //! sign conventions (ankle dorsiflexion / knee flexion positive, torque resisting a positive
@@ -41,6 +42,8 @@ pub struct ReadOptions {
     pub body_mass: Option<f64>,
     /// Schwartz speed group (VerySlow, Slow, Free, Fast, VeryFast).
     pub speed: Option<String>,
+    /// OpenSim storage files: side, moments and forces files, heel strikes ([`crate::opensim`]).
+    pub opensim: crate::opensim::OpenSimOptions,
 }
 
 impl Default for ReadOptions {
@@ -51,6 +54,7 @@ impl Default for ReadOptions {
             stride_period: None,
             body_mass: None,
             speed: None,
+            opensim: crate::opensim::OpenSimOptions::default(),
         }
     }
 }
@@ -138,8 +142,12 @@ pub fn read_file(path: &Path, opts: &ReadOptions) -> Result<GaitData, DataError>
     parse_csv(&text, opts)
 }
 
-/// Parse CSV text, detecting its format from the header.
+/// Parse CSV text, detecting its format from the header; an OpenSim storage file (an
+/// `endheader` line) goes to [`crate::opensim::read`].
 pub fn parse_csv(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
+    if crate::storage::Storage::detect(text) {
+        return crate::opensim::read(text, opts);
+    }
     let table = Table::parse(text)?;
     let has = |c: &str| table.header.iter().any(|h| h == c);
     if has("ankle_moment_on_foot_Nm") {

@@ -11,6 +11,7 @@
 
 pub mod data;
 pub mod model;
+pub mod opensim;
 pub mod output;
 pub mod plot;
 pub mod qp;

@@ -21,10 +21,29 @@ pub enum AngleUnitArg {
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Gait data CSV: generic (`gait_fraction,angle,torque[,velocity]`), Winter's
-    /// `winter2009_reference_every3.csv` or the Schwartz normative data (detected by header).
+    /// Gait data: a CSV, generic (`gait_fraction,angle,torque[,velocity]`), Winter's
+    /// `winter2009_reference_every3.csv` or the Schwartz normative data (detected by header); or
+    /// OpenSim inverse-kinematics / inverse-dynamics results (`.sto`, `.mot`: detected by
+    /// `endheader`) with `ankle_angle_r` (or `_l`, `knee_angle_*`) and its `_moment`, cut into
+    /// gait cycles at heel strikes (--events, or a `*force_vy` column).
     #[arg(long)]
     pub data: PathBuf,
+    /// OpenSim data: the side, r or l (default: the one the file has).
+    #[arg(long, value_parser = ["r", "l"])]
+    pub side: Option<String>,
+    /// OpenSim data: the inverse-dynamics results (`*_moment` columns) if --data has none.
+    #[arg(long, value_name = "FILE.sto")]
+    pub moments: Option<PathBuf>,
+    /// OpenSim data: a storage file with the vertical ground reaction (e.g. the external-loads
+    /// `.mot`) if --data has none; heel strikes where it rises through 20 N.
+    #[arg(long, value_name = "FILE.mot")]
+    pub forces: Option<PathBuf>,
+    /// OpenSim data: the vertical force column (default: the one `*force_vy` column).
+    #[arg(long, value_name = "NAME")]
+    pub strike_column: Option<String>,
+    /// OpenSim data: heel-strike times (s) instead of a force column.
+    #[arg(long, value_delimiter = ',', value_name = "T0,T1,...")]
+    pub events: Option<Vec<f64>>,
     /// The paper's equilibrium set: A (0.13,0.40,0.63), B (0.40,0.63), C (0.63), D (none).
     #[arg(long, conflicts_with = "sections")]
     pub set: Option<String>,
@@ -156,6 +175,13 @@ fn read_options(args: &Args) -> ReadOptions {
         stride_period: args.stride_period,
         body_mass: args.body_mass,
         speed: Some(args.speed.clone()),
+        opensim: est::opensim::OpenSimOptions {
+            side: args.side.clone(),
+            moments: args.moments.clone(),
+            forces: args.forces.clone(),
+            strike_column: args.strike_column.clone(),
+            events: args.events.clone(),
+        },
     }
 }
 
