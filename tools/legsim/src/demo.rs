@@ -4,6 +4,7 @@
 //! draws `gait_cycle.png`; `gait_cycle.csv` holds the mean and SD curves behind the figure.
 
 mod analysis;
+mod animate;
 mod beyond;
 mod export;
 mod findings;
@@ -132,6 +133,7 @@ pub fn run(args: Args) -> Result<()> {
         args.out.join("gait_cycle.csv").display(),
         png.display()
     );
+    animate::write_stride_figures(&args.out, &args.set, &args.params)?;
     Ok(())
 }
 
