@@ -186,12 +186,6 @@ impl Plant {
         self.physics.mechanical_energy(&self.state)
     }
 
-    /// The physics of the parameters as set now, before any configuration (the walker's
-    /// feedforward not learned): the geometry and masses an exporter describes.
-    pub fn physics_of_parameters(&self) -> Physics {
-        self.params.physics(self.start_time)
-    }
-
     /// The configured physics (derived constants such as the gait scaling), for validation.
     pub fn physics(&self) -> &Physics {
         &self.physics

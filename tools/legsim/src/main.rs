@@ -9,6 +9,7 @@ mod estimate;
 mod info;
 mod opensim;
 mod package;
+mod plant_params;
 mod plant_server;
 mod run;
 mod sweep;

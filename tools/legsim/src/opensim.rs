@@ -6,9 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use fmi2::Model as _;
 use legsim_estimate::storage::Storage;
-use prosthesis_plant::Plant;
 use prosthesis_plant::opensim as osim;
 use prosthesis_plant::pose::Configuration;
 use prosthesis_plant::system::Physics;
@@ -45,7 +43,8 @@ pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> 
     let table = Table::read_csv(results)?;
     let instance = plant_instance(&table)
         .with_context(|| format!("{}: no plant outputs to export", results.display()))?;
-    let physics = configured_plant(&instance, params)?.physics_of_parameters();
+    let plant = crate::plant_params::configured_plant(&instance, params)?;
+    let physics = *plant.physics();
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let written = Written {
         model: dir.join(format!("{stem}.osim")),
@@ -88,30 +87,6 @@ fn plant_instance(table: &Table) -> Result<String> {
             many.join(", ")
         ),
     }
-}
-
-/// A plant configured with the run's overrides of `instance` (others are not the plant's).
-fn configured_plant(instance: &str, params: &[String]) -> Result<Plant> {
-    let mut plant = Plant::new(None);
-    let info = Plant::info();
-    let prefix = format!("{instance}.");
-    for p in params {
-        let Some((name, value)) = p.strip_prefix(&prefix).and_then(|r| r.split_once('=')) else {
-            continue;
-        };
-        let Some(vr) = info.value_reference(name) else {
-            continue;
-        };
-        let Ok(value) = value.trim().parse::<f64>() else {
-            continue;
-        };
-        if let Some(set) = info.variables[vr as usize].set {
-            set(&mut plant, value)
-                .map_err(anyhow::Error::msg)
-                .with_context(|| format!("--param {p}"))?;
-        }
-    }
-    Ok(plant)
 }
 
 /// The recorded columns the export needs, `time` first, in [`COLUMNS`] order.

@@ -11,7 +11,6 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::{Causality, Logger, Model, Status};
 use legsim_sweep::png::Area;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -120,7 +119,9 @@ pub fn write_stride_figures(out: &Path, sets: &[String], params: &[String]) -> R
             Err(e) => return Err(e),
         }
     }
-    let written = draw_stride_figures(out, &strides, belt_speed(&plant))?;
+    let belt_speed =
+        crate::plant_params::value_of(&plant, "belt_speed").unwrap_or(super::BELT_SPEED);
+    let written = draw_stride_figures(out, &strides, belt_speed)?;
     let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     println!("wrote {}", names.join(", "));
     Ok(())
@@ -163,79 +164,14 @@ fn is_missing_column(e: &anyhow::Error) -> bool {
 }
 
 /// The demo's plant: its protocol's subject, then every user `--param plant.NAME=VALUE` that
-/// is a plant parameter (the others do not move the chain), configured as at initialisation.
+/// is a plant parameter (crate::plant_params).
 pub fn configured_plant(params: &[String]) -> Result<Plant> {
-    let mut plant = Plant::new(None);
-    set_plant_parameter(&mut plant, "body_mass", BODY_MASS)?;
-    set_plant_parameter(&mut plant, "body_height", BODY_HEIGHT)?;
-    for param in params {
-        let Some((name, value)) = plant_assignment(param) else {
-            continue;
-        };
-        if is_plant_parameter(name) {
-            let value = parse_value(value).with_context(|| format!("--param {param}"))?;
-            set_plant_parameter(&mut plant, name, value)
-                .with_context(|| format!("--param {param}"))?;
-        }
-    }
-    plant
-        .check_parameters()
-        .map_err(|e| anyhow!("the demo's plant parameters: {e}"))?;
-    // Before initialisation a calculation reconfigures the physics from the parameters set.
-    if plant.calculate_values(&mut QuietLogger) == Status::Error {
-        bail!("the demo's plant parameters do not configure a plant");
-    }
-    Ok(plant)
-}
-
-/// `plant.NAME=VALUE` as (`NAME`, `VALUE`); `None` for another instance's parameter.
-fn plant_assignment(param: &str) -> Option<(&str, &str)> {
-    let (target, value) = param.split_once('=')?;
-    let name = target.trim().strip_prefix("plant.")?;
-    Some((name, value.trim()))
-}
-
-fn is_plant_parameter(name: &str) -> bool {
-    let info = <Plant as Model>::info();
-    info.value_reference(name).is_some_and(|vr| {
-        let v = &info.variables[vr as usize];
-        v.causality == Causality::Parameter && v.set.is_some()
-    })
-}
-
-/// A parameter's value as `legsim run` takes it: a number, or an FMI Boolean's `true`/`false`.
-fn parse_value(text: &str) -> Result<f64> {
-    match text {
-        "true" => Ok(1.0),
-        "false" => Ok(0.0),
-        _ => text
-            .parse()
-            .with_context(|| format!("`{text}` is not a number")),
-    }
-}
-
-fn set_plant_parameter(plant: &mut Plant, name: &str, value: f64) -> Result<()> {
-    let info = <Plant as Model>::info();
-    let setter = info
-        .value_reference(name)
-        .and_then(|vr| info.variables[vr as usize].set)
-        .with_context(|| format!("the plant has no settable variable `{name}`"))?;
-    setter(plant, value).map_err(|e| anyhow!("plant.{name}: {e}"))
-}
-
-fn belt_speed(plant: &Plant) -> f64 {
-    let info = <Plant as Model>::info();
-    info.value_reference("belt_speed")
-        .map_or(super::BELT_SPEED, |vr| {
-            (info.variables[vr as usize].get)(plant)
-        })
-}
-
-/// The plant's log has nothing to say to the figures.
-struct QuietLogger;
-
-impl Logger for QuietLogger {
-    fn log(&mut self, _status: Status, _category: &'static str, _args: std::fmt::Arguments<'_>) {}
+    let mut all = vec![
+        format!("plant.body_mass={BODY_MASS}"),
+        format!("plant.body_height={BODY_HEIGHT}"),
+    ];
+    all.extend(params.iter().cloned());
+    crate::plant_params::configured_plant("plant", &all)
 }
 
 /// The last complete stride of the results file at `path`.
@@ -396,23 +332,62 @@ fn write_gif(path: &Path, stride: &Stride, view: &View) -> Result<()> {
         bail!("{}: the stride has no rows to draw", path.display());
     }
     let delay = frame_delay_ms(stride.duration, samples.len());
-    // Through a temporary file and a rename, like every result: plotters' GIF backend writes
-    // its file in place as the frames come.
-    let out = legsim_cosim::output::AtomicOutput::create(path)?;
+    let (w, h) = GIF_SIZE;
+    let mut bytes = Vec::new();
     {
-        let root = BitMapBackend::gif(out.temp_path(), GIF_SIZE, delay)
-            .map_err(|e| anyhow!("{e}"))
-            .with_context(|| format!("cannot start {}", path.display()))?
-            .into_drawing_area();
+        let palette = palette();
+        let mut encoder = gif::Encoder::new(&mut bytes, w as u16, h as u16, &palette)
+            .with_context(|| format!("cannot start {}", path.display()))?;
+        encoder.set_repeat(gif::Repeat::Infinite)?;
+        let mut rgb = vec![0u8; (w * h * 3) as usize];
         for sample in samples {
-            draw_frame(&root, stride, sample, view)
-                .with_context(|| format!("cannot draw {}", path.display()))?;
-            root.present()
-                .map_err(|e| anyhow!("{e}"))
+            {
+                let root = BitMapBackend::with_buffer(&mut rgb, GIF_SIZE).into_drawing_area();
+                draw_frame(&root, stride, sample, view)
+                    .with_context(|| format!("cannot draw {}", path.display()))?;
+                root.present().map_err(|e| anyhow!("{e}"))?;
+            }
+            let indexed: Vec<u8> = rgb.chunks_exact(3).map(palette_index).collect();
+            let mut frame = gif::Frame::from_indexed_pixels(w as u16, h as u16, &indexed, None);
+            // GIF delays are in hundredths of a second.
+            frame.delay = ((delay as f64) / 10.0).round() as u16;
+            encoder
+                .write_frame(&frame)
                 .with_context(|| format!("cannot write a frame of {}", path.display()))?;
         }
     }
-    out.commit()
+    legsim_cosim::output::write_atomic(path, &bytes)
+}
+
+/// Levels per channel of the fixed palette: 6 x 7 x 6 = 252 colours. Quantising every frame
+/// (plotters' GIF backend) took 2.5 s per stride; the figure's flat colours and anti-aliased
+/// edges look the same on a fixed cube.
+const LEVELS: [u32; 3] = [6, 7, 6];
+
+/// The palette as GIF wants it: RGB triples, index `(r * 7 + g) * 6 + b`.
+fn palette() -> Vec<u8> {
+    let mut p = Vec::with_capacity(256 * 3);
+    for r in 0..LEVELS[0] {
+        for g in 0..LEVELS[1] {
+            for b in 0..LEVELS[2] {
+                for (v, n) in [(r, LEVELS[0]), (g, LEVELS[1]), (b, LEVELS[2])] {
+                    p.push((v * 255 / (n - 1)) as u8);
+                }
+            }
+        }
+    }
+    p
+}
+
+/// The nearest colour of [`palette`] (channel by channel).
+fn palette_index(rgb: &[u8]) -> u8 {
+    let level = |c: u8, n: u32| (u32::from(c) * (n - 1) + 127) / 255;
+    let (r, g, b) = (
+        level(rgb[0], LEVELS[0]),
+        level(rgb[1], LEVELS[1]),
+        level(rgb[2], LEVELS[2]),
+    );
+    ((r * LEVELS[1] + g) * LEVELS[2] + b) as u8
 }
 
 /// One GIF frame: the caption lines above, the figure below.
