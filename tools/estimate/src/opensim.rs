@@ -86,9 +86,17 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
     };
     let strikes = heel_strikes(&data, o)?;
     let time = data.time();
+    if time.len() < 2 || moment_time.len() < 2 {
+        return Err(DataError::Other(
+            "the data or the moments file has fewer than two rows".into(),
+        ));
+    }
+    // Cycles inside the data and the moments both (an inverse dynamics often covers a part).
+    let first = time[0].max(moment_time[0]);
+    let last = time.last().unwrap().min(*moment_time.last().unwrap());
     let inside: Vec<[f64; 2]> = strikes
         .windows(2)
-        .filter(|w| w[0] >= time[0] && w[1] <= *time.last().unwrap())
+        .filter(|w| w[0] >= first && w[1] <= last)
         .map(|w| [w[0], w[1]])
         .collect();
     let samples = samples_per_cycle(&time, &inside);
@@ -103,10 +111,8 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
         .collect();
     if cycles.is_empty() {
         return Err(DataError::Other(format!(
-            "no complete gait cycle between the heel strikes {strikes:?} inside the data's time \
-             {} .. {} s",
-            time[0],
-            time.last().unwrap()
+            "no complete gait cycle between the heel strikes {strikes:?} inside the data's and \
+             the moments' time {first} .. {last} s"
         )));
     }
     let durations: Vec<f64> = inside.iter().map(|w| w[1] - w[0]).collect();
@@ -367,6 +373,14 @@ mod tests {
             "flexion moment +8 is an extensor torque of -8"
         );
         assert!(neg.format.contains("flexion negative"));
+    }
+
+    #[test]
+    fn an_empty_file_is_an_error_not_a_panic() {
+        let header = "x\nendheader\ntime\tankle_angle_r\tankle_angle_r_moment\n";
+        let mut o = opts(Joint::Ankle);
+        o.opensim.events = Some(vec![0.0, 1.0]);
+        assert!(read(header, &o).is_err());
     }
 
     #[test]
