@@ -148,7 +148,15 @@ fn export_opensim<'a>(args: &Args, sets: impl Iterator<Item = &'a String>) -> Re
     params.extend(args.params.iter().cloned());
     let dir = args.out.join("opensim");
     for set in sets {
-        crate::opensim::export_run(&results_path(&args.out, set), &params, &dir, set)
+        let results = results_path(&args.out, set);
+        if let Some(column) = crate::opensim::missing_output(&results)? {
+            eprintln!(
+                "legsim demo: warning: no OpenSim export: {} has no column `{column}`",
+                results.display()
+            );
+            return Ok(());
+        }
+        crate::opensim::export_run(&results, &params, &dir, set)
             .with_context(|| format!("OpenSim export of set {set}"))?;
     }
     println!(

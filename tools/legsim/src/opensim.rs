@@ -72,6 +72,25 @@ pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> 
     Ok(written)
 }
 
+/// The first plant output the export needs that the results file `results` lacks (its header
+/// read only), `None` if it has them all: the demo skips the export of results without them
+/// (a foreign or older CSV with `--from-csv`), as it skips their animations.
+pub fn missing_output(results: &Path) -> Result<Option<String>> {
+    let mut reader = csv::Reader::from_path(results)
+        .with_context(|| format!("cannot open {}", results.display()))?;
+    let header: Vec<String> = reader.headers()?.iter().map(str::to_owned).collect();
+    let Some(instance) = header
+        .iter()
+        .find_map(|n| n.strip_suffix(".socket_compression"))
+    else {
+        return Ok(Some("INSTANCE.socket_compression".into()));
+    };
+    Ok(COLUMNS
+        .iter()
+        .map(|c| format!("{instance}.{c}"))
+        .find(|c| !header.contains(c)))
+}
+
 /// The instance prefix whose plant outputs the table records.
 fn plant_instance(table: &Table) -> Result<String> {
     let found: Vec<&str> = table
@@ -207,6 +226,18 @@ mod tests {
             .map(|r| r[..r.find('<').unwrap()].parse::<f64>().unwrap())
             .sum();
         assert!((total - 80.0).abs() < 1e-9, "{total}");
+    }
+
+    #[test]
+    fn a_results_file_without_the_pose_is_found_from_its_header() {
+        let dir = tempfile::tempdir().unwrap();
+        assert_eq!(missing_output(&results_csv(dir.path())).unwrap(), None);
+        let path = dir.path().join("other.csv");
+        std::fs::write(&path, "time,plant.socket_compression,plant.hip_x\n0,0,0\n").unwrap();
+        assert_eq!(
+            missing_output(&path).unwrap().as_deref(),
+            Some("plant.hip_height")
+        );
     }
 
     #[test]
