@@ -1,5 +1,5 @@
 //! Target `estimate_csv`: `legsim_estimate::data::parse_csv` (the reader behind `read_file`) on
-//! arbitrary UTF-8, under option sets chosen by the first byte. `Ok` data must be usable: every
+//! arbitrary UTF-8 (CSV or OpenSim storage text), under option sets chosen by the first byte. `Ok` data must be usable: every
 //! sample finite.
 use legsim_estimate::data::{AngleUnit, Joint, ReadOptions, parse_csv};
 
@@ -33,6 +33,11 @@ pub fn estimate_csv(data: &[u8]) {
             1 => Some("Free".into()),
             2 => Some("VerySlow".into()),
             _ => Some("Nonexistent".into()),
+        },
+        // OpenSim storage text (an `endheader` line): heel strikes from events or a force column.
+        opensim: legsim_estimate::opensim::OpenSimOptions {
+            events: (selector & 128 != 0).then(|| vec![0.0, 1.0, 2.0]),
+            ..Default::default()
         },
     };
     if let Ok(d) = parse_csv(text, &opts) {

@@ -135,6 +135,12 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
     tau.iter_mut().for_each(|m| *m *= -sign);
     let t: Vec<f64> = (0..samples).map(|i| i as f64 / samples as f64).collect();
     let theta_dot = periodic_derivative(&t, &theta, period);
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !period.is_finite() || !finite(&theta) || !finite(&tau) || !finite(&theta_dot) {
+        return Err(DataError::Other(format!(
+            "the averaged cycle of `{coordinate}` is not finite: values or times too large"
+        )));
+    }
     Ok(GaitData {
         t,
         theta,
