@@ -283,23 +283,13 @@ fn samples_per_cycle(time: &[f64], cycles: &[[f64; 2]]) -> usize {
 }
 
 /// `values(time)` at `n` equal fractions of the cycle from `start` to `end`, linear between
-/// samples.
+/// samples (the cycle lies inside `time`: nothing is extrapolated).
 fn resample(time: &[f64], values: &[f64], start: f64, end: f64, n: usize) -> Vec<f64> {
     (0..n)
-        .map(|i| interpolate(time, values, start + (end - start) * i as f64 / n as f64))
+        .map(|i| {
+            legsim_gait::interpolate(time, values, start + (end - start) * i as f64 / n as f64)
+        })
         .collect()
-}
-
-fn interpolate(time: &[f64], values: &[f64], t: f64) -> f64 {
-    let i = time.partition_point(|&x| x <= t);
-    if i == 0 {
-        return values[0];
-    }
-    if i >= time.len() {
-        return values[time.len() - 1];
-    }
-    let f = (t - time[i - 1]) / (time[i] - time[i - 1]);
-    values[i - 1] + f * (values[i] - values[i - 1])
 }
 
 #[cfg(test)]

@@ -79,10 +79,7 @@ pub fn missing_output(results: &Path) -> Result<Option<String>> {
     let mut reader = csv::Reader::from_path(results)
         .with_context(|| format!("cannot open {}", results.display()))?;
     let header: Vec<String> = reader.headers()?.iter().map(str::to_owned).collect();
-    let Some(instance) = header
-        .iter()
-        .find_map(|n| n.strip_suffix(".socket_compression"))
-    else {
+    let Some(instance) = plant_instances(&header).next() else {
         return Ok(Some("INSTANCE.socket_compression".into()));
     };
     Ok(COLUMNS
@@ -91,13 +88,17 @@ pub fn missing_output(results: &Path) -> Result<Option<String>> {
         .find(|c| !header.contains(c)))
 }
 
-/// The instance prefix whose plant outputs the table records.
-fn plant_instance(table: &Table) -> Result<String> {
-    let found: Vec<&str> = table
-        .names()
+/// The instances whose plant outputs the column names `names` record
+/// (`INSTANCE.socket_compression`, an output only the plant has).
+fn plant_instances(names: &[String]) -> impl Iterator<Item = &str> {
+    names
         .iter()
         .filter_map(|n| n.strip_suffix(".socket_compression"))
-        .collect();
+}
+
+/// The instance prefix whose plant outputs the table records.
+fn plant_instance(table: &Table) -> Result<String> {
+    let found: Vec<&str> = plant_instances(table.names()).collect();
     match found.as_slice() {
         [one] => Ok((*one).to_owned()),
         [] => bail!("no column `INSTANCE.socket_compression`: record the plant's outputs"),
