@@ -13,79 +13,25 @@
 //! variability pair that does not exist, a missing start value, an unknown unit, ...) is a
 //! programming error: the generators panic with [`validate`]'s message.
 
-pub mod units;
-
 use std::fmt::Write as _;
 
+use legsim_model::interface::is_utc_date_and_time;
+use legsim_model::logger::LAYER_CATEGORIES;
+use legsim_model::validate::effective_initial;
+use legsim_model::{Causality, Initial, Model, ModelInfo, VarType, Variable};
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
-use sha2::{Digest, Sha256};
 
-use crate::model::{Causality, Initial, Model, ModelInfo, VarType, Variability, Variable};
-use crate::slave::effective_initial;
-use crate::slave::log::LAYER_CATEGORIES;
+// The version-free parts of a description live in the model core; re-exported here, where
+// the generators of both FMI versions have always found them.
+pub use legsim_model::interface::{
+    DEFAULT_RELEASE, RELEASE_DATE_AND_TIME, Release, date_and_time_from_unix, guid, interface_guid,
+};
+pub use legsim_model::units;
+pub use legsim_model::validate::{causality_name, initial_name, validate, variability_name};
 
 /// `generationTool` attribute.
 pub const GENERATION_TOOL: &str = concat!("legsim-fmi2 ", env!("CARGO_PKG_VERSION"));
-
-/// `generationDateAndTime` of the generated descriptions unless the caller passes another
-/// (xs:dateTime, UTC): the release date of this version of the generator. Bump it with each
-/// release; the committed `modelDescription/*.xml` then change once, at the release.
-pub const RELEASE_DATE_AND_TIME: &str = "2026-12-14T00:00:00Z";
-
-/// What the packaging adds to a description: the generation date and the platforms the
-/// archive carries binaries for (for the documentation).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Release<'a> {
-    /// `generationDateAndTime`, an xs:dateTime in UTC such as `2026-12-14T00:00:00Z`.
-    pub date_and_time: &'a str,
-    /// The `binaries/` platforms of the archive, in words (documentation only).
-    pub platforms: &'a str,
-}
-
-/// The reproducible default: [`RELEASE_DATE_AND_TIME`], binaries for linux64 only.
-pub const DEFAULT_RELEASE: Release<'static> = Release {
-    date_and_time: RELEASE_DATE_AND_TIME,
-    platforms: "linux64 (x86-64 Linux) only; no Windows or macOS binaries",
-};
-
-/// A Unix time (seconds since 1970-01-01 UTC, e.g. `SOURCE_DATE_EPOCH`) as the xs:dateTime
-/// `YYYY-MM-DDThh:mm:ssZ`; `None` before 1970 or after 9999.
-pub fn date_and_time_from_unix(seconds: i64) -> Option<String> {
-    if !(0..=253_402_300_799).contains(&seconds) {
-        return None;
-    }
-    let (days, rest) = (seconds.div_euclid(86_400), seconds.rem_euclid(86_400));
-    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1_460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let day = doy - (153 * mp + 2) / 5 + 1;
-    let month = if mp < 10 { mp + 3 } else { mp - 9 };
-    let year = yoe + era * 400 + i64::from(month <= 2);
-    Some(format!(
-        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
-        rest / 3_600,
-        rest % 3_600 / 60,
-        rest % 60
-    ))
-}
-
-/// Whether `text` is a UTC xs:dateTime of the form `YYYY-MM-DDThh:mm:ssZ`.
-fn is_utc_date_and_time(text: &str) -> bool {
-    let b = text.as_bytes();
-    b.len() == 20
-        && b.iter().enumerate().all(|(i, c)| match i {
-            4 | 7 => *c == b'-',
-            10 => *c == b'T',
-            13 | 16 => *c == b':',
-            19 => *c == b'Z',
-            _ => c.is_ascii_digit(),
-        })
-}
 
 /// The complete modelDescription.xml of model `M` (UTF-8, with XML declaration), dated
 /// [`RELEASE_DATE_AND_TIME`].
@@ -130,220 +76,6 @@ pub fn model_description_xml_for<M: Model>(release: &Release<'_>) -> String {
     let mut text = String::from_utf8(xml.0.into_inner()).expect("quick-xml writes UTF-8");
     text.push('\n');
     text
-}
-
-/// The GUID of model `M`: a hash of its interface (model identifier; for every variable its
-/// value reference, name, type, causality, variability, initial and unit), so it changes
-/// exactly when the interface changes (and not when a start value or a text does).
-pub fn guid<M: Model>() -> String {
-    interface_guid(M::info())
-}
-
-/// [`guid`] of a declaration that need not be a model's static one (tests, tools).
-pub fn interface_guid<M>(info: &ModelInfo<M>) -> String {
-    uuid_from_hash(&canonical_interface(info))
-}
-
-fn canonical_interface<M>(info: &ModelInfo<M>) -> String {
-    let mut text = format!("legsim-fmi2 interface v1\n{}\n", info.model_identifier);
-    for (vr, var) in info.variables.iter().enumerate() {
-        let _ = writeln!(
-            text,
-            "{vr}\t{}\t{:?}\t{:?}\t{:?}\t{:?}\t{}",
-            var.name,
-            var.var_type,
-            var.causality,
-            var.variability,
-            effective_initial(var),
-            var.unit.unwrap_or("")
-        );
-    }
-    text
-}
-
-/// A UUID (RFC 9562 version 8, "custom") made of the first 16 bytes of SHA-256, in braces as
-/// FMI tools usually write GUIDs.
-fn uuid_from_hash(text: &str) -> String {
-    let digest = Sha256::digest(text.as_bytes());
-    let mut b = [0u8; 16];
-    b.copy_from_slice(&digest[..16]);
-    b[6] = (b[6] & 0x0f) | 0x80;
-    b[8] = (b[8] & 0x3f) | 0x80;
-    let hex: String = b.iter().map(|x| format!("{x:02x}")).collect();
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    )
-}
-
-/// The standard's cases of the causality/variability table (FMI 2.0, 2.2.7): which `initial`
-/// values are allowed, and whether a start value may or must be given.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum InitialCase {
-    /// initial = exact only.
-    A,
-    /// approx or calculated.
-    B,
-    /// exact, approx or calculated.
-    C,
-    /// No initial; start required (inputs).
-    D,
-    /// No initial, no start (the independent variable).
-    E,
-}
-
-fn initial_case(causality: Causality, variability: Variability) -> Option<InitialCase> {
-    use Causality::*;
-    use InitialCase::*;
-    use Variability::*;
-    match (causality, variability) {
-        (Output | Local, Constant) => Some(A),
-        (Parameter, Fixed | Tunable) => Some(A),
-        (CalculatedParameter | Local, Fixed | Tunable) => Some(B),
-        (Output | Local, Discrete | Continuous) => Some(C),
-        (Input, Discrete | Continuous) => Some(D),
-        (Independent, Continuous) => Some(E),
-        _ => None,
-    }
-}
-
-fn initial_allowed(case: InitialCase, initial: Initial) -> bool {
-    match case {
-        InitialCase::A => initial == Initial::Exact,
-        InitialCase::B => initial != Initial::Exact,
-        InitialCase::C => true,
-        InitialCase::D | InitialCase::E => false,
-    }
-}
-
-fn needs_start(case: InitialCase, initial: Option<Initial>) -> bool {
-    case == InitialCase::D || matches!(initial, Some(Initial::Exact | Initial::Approx))
-}
-
-/// Checks a declaration against the rules of FMI 2.0 that the generated description must
-/// follow; `Err` names the first offending variable.
-pub fn validate<M>(info: &ModelInfo<M>) -> Result<(), String> {
-    if info.log_categories.len() + LAYER_CATEGORIES.len() > crate::slave::log::MAX_CATEGORIES {
-        return Err("too many log categories".into());
-    }
-    for (i, var) in info.variables.iter().enumerate() {
-        if info.variables[..i].iter().any(|v| v.name == var.name) {
-            return Err(format!("`{}` is declared twice", var.name));
-        }
-        validate_variable(info, var).map_err(|problem| format!("`{}`: {problem}", var.name))?;
-    }
-    Ok(())
-}
-
-fn validate_variable<M>(info: &ModelInfo<M>, var: &Variable<M>) -> Result<(), String> {
-    if !is_structured_name(var.name) {
-        return Err("not a valid structured name".into());
-    }
-    let case = initial_case(var.causality, var.variability).ok_or_else(|| {
-        format!(
-            "causality {:?} with variability {:?} does not exist in FMI 2.0",
-            var.causality, var.variability
-        )
-    })?;
-    if var.variability == Variability::Continuous && var.var_type != VarType::Real {
-        return Err("only Real variables can be continuous".into());
-    }
-    if let Some(initial) = var.initial.filter(|&i| !initial_allowed(case, i)) {
-        return Err(format!("initial {initial:?} is not allowed here"));
-    }
-    let initial = effective_initial(var);
-    match (needs_start(case, initial), var.has_start()) {
-        (true, false) => return Err("a start value is required".into()),
-        (false, true) => return Err("a start value is not allowed (initial calculated)".into()),
-        _ => {}
-    }
-    if (var.var_type == VarType::String) != var.text.is_some() {
-        return Err("String variables, and only they, are declared with Variable::string".into());
-    }
-    validate_attributes(var)?;
-    let settable = matches!(var.causality, Causality::Parameter | Causality::Input);
-    if settable && !var.has_setter() {
-        return Err("parameters and inputs need a setter".into());
-    }
-    validate_dependencies(info, var)
-}
-
-fn validate_attributes<M>(var: &Variable<M>) -> Result<(), String> {
-    match var.var_type {
-        VarType::Real => {
-            if let Some(unit) = var.unit.filter(|u| units::base_unit(u).is_none()) {
-                return Err(format!("unit `{unit}` is not in the unit table"));
-            }
-        }
-        VarType::Integer | VarType::Boolean | VarType::String if var.unit.is_some() => {
-            return Err("only Real variables have a unit in FMI 2.0".into());
-        }
-        VarType::Boolean | VarType::String if var.min.is_some() || var.max.is_some() => {
-            return Err("Boolean and String variables have no min/max".into());
-        }
-        _ => {}
-    }
-    let numbers = [var.start, var.min, var.max];
-    if numbers.iter().flatten().any(|v| v.is_nan()) {
-        return Err("start/min/max must not be NaN".into());
-    }
-    if var.var_type != VarType::Real && numbers.iter().flatten().any(|v| v.fract() != 0.0) {
-        return Err("Integer/Boolean start/min/max must be whole numbers".into());
-    }
-    if let (Some(lo), Some(hi)) = (var.min, var.max)
-        && lo > hi
-    {
-        return Err(format!("min {lo} > max {hi}"));
-    }
-    if let Some(start) = var.start
-        && (var.min.is_some_and(|lo| start < lo) || var.max.is_some_and(|hi| start > hi))
-    {
-        return Err(format!("start {start} outside [min, max]"));
-    }
-    Ok(())
-}
-
-fn validate_dependencies<M>(info: &ModelInfo<M>, var: &Variable<M>) -> Result<(), String> {
-    if !var.depends_on.is_empty() && var.causality != Causality::Output {
-        return Err("only outputs declare dependencies".into());
-    }
-    for &input in var.depends_on {
-        let found = info.variables.iter().find(|v| v.name == input);
-        if !found.is_some_and(|v| v.causality == Causality::Input) {
-            return Err(format!("depends on `{input}`, which is not an input"));
-        }
-    }
-    Ok(())
-}
-
-/// `name := identifier | name "." identifier | name "[" integer {"," integer} "]"`, the
-/// subset of FMI 2.0's structured names the models use (no quoted identifiers, no `der(...)`).
-fn is_structured_name(name: &str) -> bool {
-    name.split('.').all(|part| {
-        let (ident, indices) = match part.find('[') {
-            Some(i) => (&part[..i], Some(&part[i..])),
-            None => (part, None),
-        };
-        let ident_ok = ident
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && ident.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-        let indices_ok = indices.is_none_or(|s| {
-            s.strip_prefix('[')
-                .and_then(|s| s.strip_suffix(']'))
-                .is_some_and(|inner| {
-                    inner
-                        .split(',')
-                        .all(|n| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()))
-                })
-        });
-        ident_ok && indices_ok
-    })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -498,38 +230,6 @@ fn default_experiment_attributes<M>(info: &ModelInfo<M>) -> Attributes<'static> 
     }
     attributes.push(("stepSize", real(e.step_size)));
     attributes
-}
-
-/// The attribute value of a causality (the same in FMI 2.0 and 3.0).
-pub fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-/// The attribute value of a variability (the same in FMI 2.0 and 3.0).
-pub fn variability_name(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-/// The attribute value of an `initial` (the same in FMI 2.0 and 3.0).
-pub fn initial_name(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
 }
 
 fn type_name(t: VarType) -> &'static str {
@@ -824,51 +524,3 @@ when the interface changes; a new start value, range or description keeps it. Th
 version are interchangeable in any master and in any system file (SSP, parameter sets) made for
 one of them. A master refuses a binary whose GUID differs from its modelDescription.xml.</p>
 ";
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn guid_is_uuid_shaped() {
-        let g = uuid_from_hash("x");
-        assert_eq!(g.len(), 38);
-        assert!(g.starts_with('{') && g.ends_with('}'));
-        assert_eq!(&g[15..16], "8");
-    }
-
-    #[test]
-    fn unix_times_become_utc_date_times() {
-        assert_eq!(
-            date_and_time_from_unix(0).as_deref(),
-            Some("1970-01-01T00:00:00Z")
-        );
-        assert_eq!(
-            date_and_time_from_unix(951_782_400).as_deref(),
-            Some("2000-02-29T00:00:00Z")
-        );
-        assert_eq!(
-            date_and_time_from_unix(1_797_212_730).as_deref(),
-            Some("2026-12-14T01:45:30Z")
-        );
-        assert_eq!(date_and_time_from_unix(-1), None);
-        assert!(is_utc_date_and_time(RELEASE_DATE_AND_TIME));
-        for bad in [
-            "2026-12-14",
-            "2026-12-14T00:00:00",
-            "2026-12-14T00:00:00+01:00",
-        ] {
-            assert!(!is_utc_date_and_time(bad), "{bad}");
-        }
-    }
-
-    #[test]
-    fn structured_names() {
-        for ok in ["k[0]", "ankle_angle", "a.b[1,2].c", "_x"] {
-            assert!(is_structured_name(ok), "{ok}");
-        }
-        for bad in ["", "0a", "k[]", "k[a]", "a b", "k[0"] {
-            assert!(!is_structured_name(bad), "{bad}");
-        }
-    }
-}

@@ -1,7 +1,8 @@
 //! FMI 2.0 Co-Simulation for Rust models, without libclang.
 //!
 //! - [`types`]: the C types of the standard, written by hand.
-//! - [`model`]: what a model author implements ([`Model`]) and declares ([`ModelInfo`]).
+//! - [`model`]: the model core (`legsim-model`), re-exported: what a model author implements
+//!   ([`Model`]) and declares ([`ModelInfo`]), in no FMI version.
 //! - [`slave`]: the generic layer behind the 34 exported `fmi2*` functions (state machine,
 //!   logging, FMU state); [`export_fmi2!`] emits the exports for one model type.
 //! - [`description`]: `modelDescription.xml` and `documentation/index.html` from the declaration.
@@ -14,12 +15,13 @@
 
 pub mod description;
 pub mod import;
-pub mod model;
 pub mod slave;
 pub mod testing;
 pub mod types;
 
-pub use model::{
+/// The model core, re-exported for the models and tools that name it through this crate.
+pub use legsim_model as model;
+pub use legsim_model::{
     Causality, DefaultExperiment, Initial, Logger, Model, ModelInfo, Status, VarType, Variability,
     Variable, VecLogger,
 };

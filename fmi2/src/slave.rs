@@ -38,9 +38,10 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use crate::description::guid;
-use crate::model::{Causality, Initial, Model, ModelInfo, Status, VarType, Variability, Variable};
+use crate::model::{Causality, Model, ModelInfo, Status, VarType, Variable};
 use crate::types::*;
 use fmu_state::{Snapshot, StateBox};
+use legsim_model::rules;
 use log::{LogContext, MAX_CATEGORIES, Sink};
 
 use fmi2Status::{fmi2Discard, fmi2Error, fmi2Fatal, fmi2OK, fmi2Warning};
@@ -384,8 +385,7 @@ impl<M: Model> Instance<M> {
         for (i, &vr) in vrs.iter().enumerate() {
             let var = &info.variables[vr as usize];
             previous[i] = (var.get)(&self.model);
-            let set = var.set.expect("every setter was checked above");
-            if let Err(reason) = set(&mut self.model, value(i)) {
+            if let Err(reason) = var.write(&mut self.model, value(i)) {
                 for (j, &undo) in vrs[..i].iter().enumerate().rev() {
                     let var = &info.variables[undo as usize];
                     let restored = var.set.map(|set| set(&mut self.model, previous[j]));
@@ -414,8 +414,10 @@ impl<M: Model> Instance<M> {
             return Err(Refusal::WrongType(var.var_type));
         }
         settable_in(var, self.layer.state).map_err(Refusal::NotSettable)?;
-        let setter = var.set.ok_or(Refusal::NotSettable("it has no setter"))?;
-        setter(&mut self.model, value).map_err(Refusal::Setter)?;
+        if var.set.is_none() {
+            return Err(Refusal::NotSettable("it has no setter"));
+        }
+        var.write(&mut self.model, value).map_err(Refusal::Setter)?;
         Ok(var.causality == Causality::Parameter)
     }
 
@@ -508,51 +510,19 @@ impl<M: Model> std::fmt::Display for ParameterNames<'_, M> {
     }
 }
 
-/// The `initial` of a variable: declared, or the standard's default (FMI 2.0, 2.2.7);
-/// `None` where the attribute is not allowed (inputs, the independent variable).
-pub fn effective_initial<M>(var: &Variable<M>) -> Option<Initial> {
-    use Causality::*;
-    use Variability::*;
-    match (var.causality, var.variability) {
-        (Input, _) | (Independent, _) => None,
-        (_, Constant) | (Parameter, _) => Some(var.initial.unwrap_or(Initial::Exact)),
-        _ => Some(var.initial.unwrap_or(Initial::Calculated)),
-    }
-}
+// Where the shared rules live; re-exported for the FMI 3.0 shell and tools that used them here.
+pub use legsim_model::rules::model_with_start_values;
+pub use legsim_model::validate::effective_initial;
 
 /// Whether the standard lets a variable be set in a state (the state itself is already one
-/// of `allowed::SET`): fixed parameters only before `stepComplete`.
+/// of `allowed::SET`): the model core's rule, with this version's exit call in its message.
 fn settable_in<M>(var: &Variable<M>, state: FmiState) -> Result<(), &'static str> {
-    use Causality::*;
-    use Variability::*;
-    match (var.causality, var.variability) {
-        (_, Constant) => Err("it is a constant"),
-        (Parameter, Fixed) if state == FmiState::StepComplete => {
-            Err("a fixed parameter can only be set before fmi2ExitInitializationMode")
+    rules::settable(var, state == FmiState::StepComplete).map_err(|why| match why {
+        rules::NotSettable::FixedAfterInitialization => {
+            "a fixed parameter can only be set before fmi2ExitInitializationMode"
         }
-        (Parameter, Fixed | Tunable) | (Input, _) => Ok(()),
-        (Parameter, _) => Err("its declaration is invalid (parameter neither fixed nor tunable)"),
-        (Output, _) => Err("it is an output"),
-        (CalculatedParameter, _) => Err("it is a calculated parameter"),
-        (Local, _) => Err("it is a local variable"),
-        (Independent, _) => Err("it is the independent variable"),
-    }
-}
-
-/// `M::new` followed by every declared start value through its setter.
-pub fn model_with_start_values<M: Model>(resource: Option<&std::path::Path>) -> Result<M, String> {
-    let mut model = M::new(resource);
-    for var in &M::info().variables {
-        if let (Some(start), Some(set)) = (var.start, var.set) {
-            set(&mut model, start)
-                .map_err(|e| format!("start value {start} of `{}` rejected: {e}", var.name))?;
-        }
-        if let Some(text::TextStart { start, set }) = text::start_of(var) {
-            set(&mut model, start)
-                .map_err(|e| format!("start value {start:?} of `{}` rejected: {e}", var.name))?;
-        }
-    }
-    Ok(model)
+        other => other.reason(),
+    })
 }
 
 fn panic_message(payload: &(dyn Any + Send)) -> &str {

@@ -14,9 +14,13 @@ use slave_support::*;
 fn a_refused_value_rolls_the_whole_call_back() {
     let rec = Recorder::default();
     let c = initialized(&rec);
-    // tau = -1 is refused by its setter: u must stay 0 although it came first.
+    // tau = -1 is refused by its declaration (min 1e-3, checked by the layer before the
+    // setter): u must stay 0 although it came first.
     assert_eq!(set_reals(c, &[U, TAU], &[5.0, -1.0]), fmi2Error);
-    assert!(rec.contains("`tau` (vr 4) = -1: must be > 0"));
+    assert!(rec.contains("`tau` (vr 4) = -1: tau = -1 is out of range: it must be >= 0.001"));
+    // Below the declared min but > 0: the setter alone accepted it before the layer checked
+    // declarations.
+    assert_eq!(set_reals(c, &[TAU], &[1e-4]), fmi2Error);
     assert_eq!(get_real(c, U), (fmi2OK, 0.0));
     assert_eq!(get_real(c, TAU), (fmi2OK, 0.5));
     // Unknown value reference, wrong type, output: all refused, nothing set.

@@ -1,5 +1,5 @@
 //! The FMI 3.0 `modelDescription.xml` of a model core, generated from the same
-//! [`ModelInfo`] as the FMI 2.0 one (`legsim_fmi2::description`), so both variants always
+//! [`ModelInfo`] of the model core (`legsim-model`) as the FMI 2.0 one, so both variants always
 //! declare the same variables.
 //!
 //! Value references: `time` (the independent variable fmi-export adds) is 0 and the model's
@@ -11,10 +11,12 @@
 
 use std::fmt::Write as _;
 
-use fmi2::description::{Release, causality_name, initial_name, units, validate, variability_name};
-use fmi2::model::{Causality, Initial, Model, ModelInfo, VarType, Variable};
-use fmi2::slave::effective_initial;
-use fmi2::slave::log::LAYER_CATEGORIES;
+use legsim_model::logger::LAYER_CATEGORIES;
+use legsim_model::units;
+use legsim_model::validate::{
+    causality_name, effective_initial, initial_name, validate, variability_name,
+};
+use legsim_model::{Causality, Initial, Model, ModelInfo, Release, VarType, Variable};
 
 /// `generationTool` attribute.
 pub const GENERATION_TOOL: &str = concat!(
@@ -30,7 +32,7 @@ pub const fn value_reference(index: usize) -> u32 {
 
 /// The `instantiationToken` of model `M` (the interface hash of the FMI 2.0 GUID).
 pub fn instantiation_token<M: Model>() -> String {
-    fmi2::description::guid::<M>()
+    legsim_model::guid::<M>()
 }
 
 /// XML-escaped attribute text.
@@ -97,7 +99,7 @@ pub fn log_categories<M>(
 /// The complete FMI 3.0 modelDescription.xml of model `M`.
 ///
 /// # Panics
-/// If the declaration is invalid (see [`fmi2::description::validate`]).
+/// If the declaration is invalid (see [`legsim_model::validate::validate`]).
 pub fn model_description_xml_for<M: Model>(release: &Release<'_>) -> String {
     let info = M::info();
     if let Err(problem) = validate(info) {

@@ -1,10 +1,10 @@
-//! The adapter from a legsim model core ([`fmi2::Model`]) onto rust-fmi's `fmi-export`
+//! The adapter from a legsim model core ([`legsim_model::Model`]) onto rust-fmi's `fmi-export`
 //! (FMI 3.0 Co-Simulation), and [`export_fmi3!`](crate::export_fmi3) that emits the exports.
 //!
 //! fmi-export's `#[derive(FmuModel)]` wants the variables declared a second time, as
 //! annotated struct fields. Instead, the generated wrapper implements fmi-export's traits
 //! (`Model`, `UserModel`, `ModelGetSet`, `ModelGetSetStates`) by hand, dispatching every value
-//! reference through the core's one declaration ([`fmi2::ModelInfo`]); so a variable added
+//! reference through the core's one declaration ([`legsim_model::ModelInfo`]); so a variable added
 //! to a core appears in both FMI variants without touching this crate.
 //!
 //! The adapter reproduces the FMI 2.0 layer's call semantics that decide the numbers (start
@@ -32,11 +32,8 @@ use std::str::FromStr;
 
 use fmi::fmi3::{Fmi3Error, Fmi3Res, Fmi3Status};
 use fmi_export::fmi3::{CSDoStepResult, Context, ModelLoggingCategory, ModelState, UserModel};
-use fmi2::model::{Causality, Logger, Model as Core, Status, VarType, Variability};
-use fmi2::slave::model_with_start_values;
-
-/// Relative tolerance of the communication-point check (as the FMI 2.0 layer).
-const TIME_TOLERANCE: f64 = 1e-9;
+use legsim_model::rules::{self, NotSettable, model_with_start_values};
+use legsim_model::{Causality, Logger, Model as Core, Status, VarType};
 
 /// A log category of the FMI 3.0 variant of `M`: an index into
 /// [`crate::description::log_categories`], or the hidden trace category of fmi-export's own
@@ -278,25 +275,21 @@ impl<M: Core> Adapter<M> {
         }
     }
 
-    /// Whether the standard lets variable `vr0` (0-based) be set in `state`.
+    /// Whether the standard lets variable `vr0` (0-based) be set in `state` (the model core's
+    /// rule, with this version's exit call in its message).
     pub fn validate_variable_setting(vr0: u32, state: &ModelState) -> Result<(), &'static str> {
         let var = M::info().variable(vr0).ok_or("unknown value reference")?;
         let initialized = !matches!(
             state,
             ModelState::Instantiated | ModelState::InitializationMode
         );
-        match (var.causality, var.variability) {
-            (_, Variability::Constant) => Err("it is a constant"),
-            (Causality::Parameter, Variability::Fixed) if initialized => {
-                Err("a fixed parameter can only be set before fmi3ExitInitializationMode")
+        rules::settable(var, initialized).map_err(|why| match why {
+            NotSettable::FixedAfterInitialization => {
+                "a fixed parameter can only be set before fmi3ExitInitializationMode"
             }
-            (Causality::Parameter, Variability::Fixed | Variability::Tunable)
-            | (Causality::Input, _) => Ok(()),
-            (Causality::Output, _) => Err("it is an output"),
-            (Causality::CalculatedParameter, _) => Err("it is a calculated parameter"),
-            (Causality::Local, _) => Err("it is a local variable"),
-            _ => Err("it cannot be set"),
-        }
+            NotSettable::InvalidParameter | NotSettable::Independent => "it cannot be set",
+            other => other.reason(),
+        })
     }
 
     /// The value of variable `vr0` (0-based) of type `ty`.
@@ -355,13 +348,13 @@ impl<M: Core> Adapter<M> {
                 var.name, var.var_type
             ));
         }
-        let Some(setter) = var.set else {
+        if var.set.is_none() {
             return refuse(format_args!("set: `{}` has no setter", var.name));
-        };
+        }
         let is_parameter = var.causality == Causality::Parameter;
         // A parameter set in step mode is checked against the others and undone if refused.
         let backup = (is_parameter && self.initialized).then(|| self.model.clone());
-        let result = guarded(|| setter(&mut self.model, value)).map_err(|()| {
+        let result = guarded(|| var.write(&mut self.model, value)).map_err(|()| {
             self.broken = Some("the model panicked in a setter");
             Fmi3Error::Fatal
         })?;
@@ -482,34 +475,18 @@ impl<M: Core> Adapter<M> {
         t: f64,
         h: f64,
     ) -> bool {
-        let refuse = |why: fmt::Arguments<'_>| {
-            context.log(Fmi3Error::Error.into(), Category::error(), why);
-            false
-        };
-        if !(h > 0.0 && h.is_finite() && t.is_finite() && (t + h).is_finite()) {
-            return refuse(format_args!(
-                "fmi3DoStep: invalid communication point {t} or step size {h}"
-            ));
-        }
-        let now = context.time();
-        if (now - t).abs() > TIME_TOLERANCE * now.abs().max(1.0) {
-            return refuse(format_args!(
-                "fmi3DoStep: currentCommunicationPoint {t} does not match the FMU's time {now}"
-            ));
-        }
-        if !M::info().can_handle_variable_communication_step_size {
-            match self.fixed_step {
-                None => self.fixed_step = Some(h),
-                Some(h0) if (h - h0).abs() <= TIME_TOLERANCE * h0 => {}
-                Some(h0) => {
-                    return refuse(format_args!(
-                        "fmi3DoStep: step size {h} differs from the first one {h0} \
-                         (canHandleVariableCommunicationStepSize=false)"
-                    ));
-                }
+        let time = context.time();
+        match rules::check_step::<M>(time, t, h, &mut self.fixed_step) {
+            Ok(()) => true,
+            Err(refusal) => {
+                context.log(
+                    Fmi3Error::Error.into(),
+                    Category::error(),
+                    format_args!("fmi3DoStep: {refusal}"),
+                );
+                false
             }
         }
-        true
     }
 
     /// `fmi3DoStep`: the refresh, then the core's step; no heap allocation unless a message
@@ -541,7 +518,7 @@ impl<M: Core> Adapter<M> {
 /// instantiation token as constants (the wrapper crates' build scripts compute them from the
 /// declaration with [`crate::description::instantiation_token`]).
 ///
-/// The calling crate needs `fmi-export`, `fmi` (feature `fmi3`) and `legsim-fmi2` as
+/// The calling crate needs `fmi-export` and `fmi` (feature `fmi3`) as
 /// dependencies (the macros of fmi-export name them by absolute path).
 #[macro_export]
 macro_rules! export_fmi3 {
@@ -566,7 +543,7 @@ macro_rules! export_fmi3 {
                 _vr_offset: u32,
                 _prefix: Option<&str>,
             ) -> u32 {
-                <$core as ::fmi2::Model>::info().variables.len() as u32
+                <$core as $crate::model::Model>::info().variables.len() as u32
             }
 
             fn set_start_values(&mut self) {
@@ -623,7 +600,7 @@ macro_rules! export_fmi3 {
                 context: &dyn ::fmi_export::fmi3::Context<$wrapper>,
             ) -> Result<usize, ::fmi::fmi3::Fmi3Error> {
                 let slot = values.first_mut().ok_or(::fmi::fmi3::Fmi3Error::Error)?;
-                *slot = self.0.get(vr, ::fmi2::VarType::Real, context)?;
+                *slot = self.0.get(vr, $crate::model::VarType::Real, context)?;
                 Ok(1)
             }
 
@@ -634,7 +611,8 @@ macro_rules! export_fmi3 {
                 context: &dyn ::fmi_export::fmi3::Context<$wrapper>,
             ) -> Result<usize, ::fmi::fmi3::Fmi3Error> {
                 let value = *values.first().ok_or(::fmi::fmi3::Fmi3Error::Error)?;
-                self.0.set(vr, ::fmi2::VarType::Real, value, context)?;
+                self.0
+                    .set(vr, $crate::model::VarType::Real, value, context)?;
                 Ok(1)
             }
 
@@ -645,7 +623,7 @@ macro_rules! export_fmi3 {
                 context: &dyn ::fmi_export::fmi3::Context<$wrapper>,
             ) -> Result<usize, ::fmi::fmi3::Fmi3Error> {
                 let slot = values.first_mut().ok_or(::fmi::fmi3::Fmi3Error::Error)?;
-                *slot = self.0.get(vr, ::fmi2::VarType::Integer, context)? as i32;
+                *slot = self.0.get(vr, $crate::model::VarType::Integer, context)? as i32;
                 Ok(1)
             }
 
@@ -656,8 +634,12 @@ macro_rules! export_fmi3 {
                 context: &dyn ::fmi_export::fmi3::Context<$wrapper>,
             ) -> Result<usize, ::fmi::fmi3::Fmi3Error> {
                 let value = *values.first().ok_or(::fmi::fmi3::Fmi3Error::Error)?;
-                self.0
-                    .set(vr, ::fmi2::VarType::Integer, f64::from(value), context)?;
+                self.0.set(
+                    vr,
+                    $crate::model::VarType::Integer,
+                    f64::from(value),
+                    context,
+                )?;
                 Ok(1)
             }
 
@@ -668,7 +650,7 @@ macro_rules! export_fmi3 {
                 context: &dyn ::fmi_export::fmi3::Context<$wrapper>,
             ) -> Result<usize, ::fmi::fmi3::Fmi3Error> {
                 let slot = values.first_mut().ok_or(::fmi::fmi3::Fmi3Error::Error)?;
-                *slot = self.0.get(vr, ::fmi2::VarType::Boolean, context)? != 0.0;
+                *slot = self.0.get(vr, $crate::model::VarType::Boolean, context)? != 0.0;
                 Ok(1)
             }
 
@@ -680,7 +662,8 @@ macro_rules! export_fmi3 {
             ) -> Result<usize, ::fmi::fmi3::Fmi3Error> {
                 let value = *values.first().ok_or(::fmi::fmi3::Fmi3Error::Error)?;
                 let value = if value { 1.0 } else { 0.0 };
-                self.0.set(vr, ::fmi2::VarType::Boolean, value, context)?;
+                self.0
+                    .set(vr, $crate::model::VarType::Boolean, value, context)?;
                 Ok(1)
             }
         }

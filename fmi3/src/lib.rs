@@ -13,3 +13,7 @@ pub mod description;
 #[cfg(feature = "export")]
 pub mod export;
 pub mod import;
+
+/// The model core, for the expansion of `export_fmi3!` in the cdylib crates.
+#[doc(hidden)]
+pub use legsim_model as model;

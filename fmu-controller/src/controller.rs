@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use fmi2::{Logger, Model, ModelInfo, Status};
+use legsim_model::{Logger, Model, ModelInfo, Status};
 use serde::{Deserialize, Serialize};
 
 use crate::law::{self, Impedance, LawParameters, Torque};

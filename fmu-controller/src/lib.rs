@@ -3,7 +3,7 @@
 //! - [`law`]: `tau = K(s) (theta - theta_eq(s)) + D(s) theta_dot`, tuned, clamped, saturated.
 //! - [`phase`]: the time-based phase and heel-strike detection.
 //! - [`state_phase`]: the state-based phase from the thigh angle's phase portrait (option).
-//! - [`Controller`]: the [`fmi2::Model`] (its declaration is [`variables::INFO`]).
+//! - [`Controller`]: the [`legsim_model::Model`] (the model core) (its declaration is [`variables::INFO`]).
 //! - [`paper`]: the paper's eight parameter sets keyed by FMU variable names.
 //!
 //! See the crate README for the equations, the phase rules and the parameter table.
@@ -14,6 +14,7 @@ pub mod doc;
 pub mod law;
 pub mod paper;
 pub mod phase;
+pub mod releases;
 pub mod state_phase;
 pub mod variables;
 
@@ -21,4 +22,5 @@ pub use controller::{Controller, Inputs, LOG_CONDITIONS, Outputs, PhaseMode};
 pub use law::LawParameters;
 pub use paper::{ParameterSet, paper_set, paper_sets};
 pub use phase::PhaseParameters;
+pub use releases::RELEASES;
 pub use variables::{INFO, vr};

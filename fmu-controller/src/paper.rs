@@ -5,7 +5,7 @@
 
 use std::collections::BTreeMap;
 
-use fmi2::Model;
+use legsim_model::Model;
 use serde::{Deserialize, Serialize};
 
 use crate::controller::Controller;
@@ -43,10 +43,12 @@ impl ParameterSet {
             let vr = info
                 .value_reference(name)
                 .ok_or_else(|| format!("{}: no variable {name}", self.name))?;
-            let setter = info.variables[vr as usize]
-                .set
-                .ok_or_else(|| format!("{}: {name} is not settable", self.name))?;
-            setter(&mut candidate, *value).map_err(|e| format!("{}: {e}", self.name))?;
+            let var = &info.variables[vr as usize];
+            if var.set.is_none() {
+                return Err(format!("{}: {name} is not settable", self.name));
+            }
+            var.write(&mut candidate, *value)
+                .map_err(|e| format!("{}: {e}", self.name))?;
         }
         candidate
             .check_parameters()

@@ -1,10 +1,11 @@
 //! The FMI declaration of the controller: every variable once, with its unit, range, start
-//! value, getter and checked setter. Value reference = index into `INFO.variables`.
+//! value, getter and setter (the model core checks the declared range before a setter runs).
+//! Value reference = index into `INFO.variables`.
 
 use std::f64::consts::FRAC_PI_2;
 use std::sync::LazyLock;
 
-use fmi2::{
+use legsim_model::{
     Causality::{Input, Output, Parameter},
     DefaultExperiment, ModelInfo,
     Variability::{Continuous, Discrete, Fixed, Tunable},
@@ -64,9 +65,8 @@ pub static INFO: LazyLock<ModelInfo<Controller>> = LazyLock::new(|| ModelInfo {
                   reset by heel strike; options: state-based (thigh phase portrait) phase, \
                   smooth equilibrium transitions",
     author: "legsim contributors",
-    // The model's interface version (tools/legsim/tests/interface_versions.rs), not the
-    // crate's: 0.2.0 added eq_blend, phase_mode, thigh_angle and the thigh_* parameters.
-    version: "0.2.0",
+    // The model's interface version, not the crate's: the newest of its releases.
+    version: legsim_model::current_version(crate::releases::RELEASES),
     copyright: "legsim contributors",
     license: "MIT OR Apache-2.0",
     log_categories: &[(
@@ -115,7 +115,7 @@ fn state_phase_variables() -> [Variable<Controller>; 5] {
         .max(1.0)
         .start(0.0)
         .setter(|c, x| {
-            c.phase_mode = match integer_in_range("phase_mode", x, 0, 1)? {
+            c.phase_mode = match x as usize {
                 0 => PhaseMode::Time,
                 _ => PhaseMode::Thigh,
             };
@@ -141,7 +141,7 @@ fn state_phase_variables() -> [Variable<Controller>; 5] {
         .start(WINTER_THIGH_CENTER)
         .setter(|c, x| {
             c.thigh_parameters.thigh_center =
-                in_range("thigh_center", x, 0.0, std::f64::consts::PI)?;
+                x;
             Ok(())
         }),
         Variable::real("thigh_amplitude", Parameter, Fixed, |c: &Controller| {
@@ -153,8 +153,8 @@ fn state_phase_variables() -> [Variable<Controller>; 5] {
         .max(FRAC_PI_2)
         .start(WINTER_THIGH_AMPLITUDE)
         .setter(|c, x| {
-            let a = above("thigh_amplitude", x, 0.0)?;
-            c.thigh_parameters.thigh_amplitude = in_range("thigh_amplitude", a, 0.0, FRAC_PI_2)?;
+            let a = positive("thigh_amplitude", x)?;
+            c.thigh_parameters.thigh_amplitude = a;
             Ok(())
         }),
         Variable::real("thigh_mean", Parameter, Fixed, |c: &Controller| {
@@ -166,7 +166,7 @@ fn state_phase_variables() -> [Variable<Controller>; 5] {
         .max(std::f64::consts::PI)
         .start(WINTER_THIGH_MEAN)
         .setter(|c, x| {
-            c.thigh_parameters.thigh_mean = in_range("thigh_mean", x, 0.0, std::f64::consts::PI)?;
+            c.thigh_parameters.thigh_mean = x;
             Ok(())
         }),
     ]
@@ -179,7 +179,7 @@ fn eq_blend() -> Variable<Controller> {
         .max(MAX_EQ_BLEND)
         .start(0.0)
         .setter(|c, x| {
-            c.law.eq_blend = within("eq_blend", x, 0.0, MAX_EQ_BLEND)?;
+            c.law.eq_blend = x;
             Ok(())
         })
 }
@@ -297,12 +297,7 @@ macro_rules! coefficient {
         .min(-COEFFICIENT_LIMIT)
         .max(COEFFICIENT_LIMIT)
         .setter(|c, x| {
-            c.law.$field[$i] = within(
-                concat!($base, "[", $i, "]"),
-                x,
-                -COEFFICIENT_LIMIT,
-                COEFFICIENT_LIMIT,
-            )?;
+            c.law.$field[$i] = x;
             Ok(())
         })
     };
@@ -346,7 +341,7 @@ fn law_parameters() -> [Variable<Controller>; 5] {
         .max(1.0)
         .start(B.stance_end)
         .setter(|c, x| {
-            c.law.stance_end = in_half_open("stance_end", x, 0.0, 1.0)?;
+            c.law.stance_end = positive_fraction("stance_end", x)?;
             Ok(())
         }),
         Variable::real("alpha", Parameter, Tunable, |c: &Controller| c.law.alpha)
@@ -355,7 +350,7 @@ fn law_parameters() -> [Variable<Controller>; 5] {
             .max(SCALE_LIMIT)
             .start(B.alpha)
             .setter(|c, x| {
-                c.law.alpha = within("alpha", x, 0.0, SCALE_LIMIT)?;
+                c.law.alpha = x;
                 Ok(())
             }),
         Variable::real("beta", Parameter, Tunable, |c: &Controller| c.law.beta)
@@ -364,7 +359,7 @@ fn law_parameters() -> [Variable<Controller>; 5] {
             .max(SCALE_LIMIT)
             .start(B.beta)
             .setter(|c, x| {
-                c.law.beta = within("beta", x, 0.0, SCALE_LIMIT)?;
+                c.law.beta = x;
                 Ok(())
             }),
         Variable::real("gamma", Parameter, Tunable, |c: &Controller| c.law.gamma)
@@ -373,7 +368,7 @@ fn law_parameters() -> [Variable<Controller>; 5] {
             .min(-GAMMA_LIMIT)
             .max(GAMMA_LIMIT)
             .setter(|c, x| {
-                c.law.gamma = within("gamma", x, -GAMMA_LIMIT, GAMMA_LIMIT)?;
+                c.law.gamma = x;
                 Ok(())
             }),
         Variable::real("torque_limit", Parameter, Tunable, |c: &Controller| {
@@ -384,7 +379,7 @@ fn law_parameters() -> [Variable<Controller>; 5] {
         .min(0.0)
         .start(B.torque_limit)
         .setter(|c, x| {
-            c.law.torque_limit = above("torque_limit", x, 0.0)?;
+            c.law.torque_limit = positive("torque_limit", x)?;
             Ok(())
         }),
     ]
@@ -410,7 +405,7 @@ macro_rules! section_end {
         .max(1.0)
         .start(B.section_end[$i])
         .setter(|c, x| {
-            c.law.section_end[$i] = in_half_open(concat!("section_end[", $i, "]"), x, 0.0, 1.0)?;
+            c.law.section_end[$i] = positive_fraction(concat!("section_end[", $i, "]"), x)?;
             Ok(())
         })
     };
@@ -436,7 +431,7 @@ macro_rules! theta_eq {
         .max(FRAC_PI_2)
         .start(B.theta_eq[$i])
         .setter(|c, x| {
-            c.law.theta_eq[$i] = in_range(concat!("theta_eq[", $i, "]"), x, -FRAC_PI_2, FRAC_PI_2)?;
+            c.law.theta_eq[$i] = x;
             Ok(())
         })
     };
@@ -452,7 +447,7 @@ fn equilibrium_parameters() -> [Variable<Controller>; 8] {
         .max(MAX_SECTIONS as f64)
         .start(B.n_sections as f64)
         .setter(|c, x| {
-            c.law.n_sections = integer_in_range("n_sections", x, 1, MAX_SECTIONS)?;
+            c.law.n_sections = x as usize;
             Ok(())
         }),
         section_end!(0),
@@ -475,7 +470,7 @@ fn phase_parameters() -> [Variable<Controller>; 5] {
         .min(0.0)
         .start(P.stride_period)
         .setter(|c, x| {
-            c.phase_parameters.stride_period = above("stride_period", x, 0.0)?;
+            c.phase_parameters.stride_period = positive("stride_period", x)?;
             Ok(())
         }),
         Variable::real("heel_strike_threshold", Parameter, Tunable, |c: &Controller| {
@@ -486,7 +481,7 @@ fn phase_parameters() -> [Variable<Controller>; 5] {
         .min(0.0)
         .start(P.heel_strike_threshold)
         .setter(|c, x| {
-            c.phase_parameters.heel_strike_threshold = above("heel_strike_threshold", x, 0.0)?;
+            c.phase_parameters.heel_strike_threshold = positive("heel_strike_threshold", x)?;
             Ok(())
         }),
         Variable::real("heel_strike_hysteresis", Parameter, Tunable, |c: &Controller| {
@@ -497,7 +492,7 @@ fn phase_parameters() -> [Variable<Controller>; 5] {
         .min(0.0)
         .start(P.heel_strike_hysteresis)
         .setter(|c, x| {
-            c.phase_parameters.heel_strike_hysteresis = at_least("heel_strike_hysteresis", x, 0.0)?;
+            c.phase_parameters.heel_strike_hysteresis = x;
             Ok(())
         }),
         Variable::real("refractory_time", Parameter, Tunable, |c: &Controller| {
@@ -508,7 +503,7 @@ fn phase_parameters() -> [Variable<Controller>; 5] {
         .min(0.0)
         .start(P.refractory_time)
         .setter(|c, x| {
-            c.phase_parameters.refractory_time = at_least("refractory_time", x, 0.0)?;
+            c.phase_parameters.refractory_time = x;
             Ok(())
         }),
         Variable::real("missed_strike_margin", Parameter, Tunable, |c: &Controller| {
@@ -519,7 +514,7 @@ fn phase_parameters() -> [Variable<Controller>; 5] {
         .max(1.0)
         .start(P.missed_strike_margin)
         .setter(|c, x| {
-            c.phase_parameters.missed_strike_margin = in_range("missed_strike_margin", x, 0.0, 1.0)?;
+            c.phase_parameters.missed_strike_margin = x;
             Ok(())
         }),
     ]
@@ -532,67 +527,25 @@ const COEFFICIENT_LIMIT: f64 = 1e7;
 const SCALE_LIMIT: f64 = 1e3;
 const GAMMA_LIMIT: f64 = 1e5;
 
-fn within(name: &str, x: f64, min: f64, max: f64) -> Result<f64, String> {
-    let x = finite(name, x)?;
-    if (min..=max).contains(&x) {
+// The layer checks every value against its declaration before a setter runs (finite, within
+// [min, max], whole for an Integer: `Variable::write`); what is left here is the open bound
+// `> 0` that FMI's closed min/max cannot state.
+fn positive(name: &str, x: f64) -> Result<f64, String> {
+    if x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{name} = {x} is out of range: it must be > 0"))
+    }
+}
+
+/// A gait fraction in (0, 1], declared as [0, 1].
+fn positive_fraction(name: &str, x: f64) -> Result<f64, String> {
+    if x > 0.0 {
         Ok(x)
     } else {
         Err(format!(
-            "{name} = {x:e} is out of range: it must be in [{min:e}, {max:e}]"
+            "{name} = {x} is out of range: it must be in (0, 1]"
         ))
-    }
-}
-
-fn finite(name: &str, x: f64) -> Result<f64, String> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(format!("{name} = {x} is not a finite number"))
-    }
-}
-
-fn at_least(name: &str, x: f64, min: f64) -> Result<f64, String> {
-    if finite(name, x)? >= min {
-        Ok(x)
-    } else {
-        Err(format!("{name} = {x} is out of range: it must be >= {min}"))
-    }
-}
-
-fn above(name: &str, x: f64, min: f64) -> Result<f64, String> {
-    if finite(name, x)? > min {
-        Ok(x)
-    } else {
-        Err(format!("{name} = {x} is out of range: it must be > {min}"))
-    }
-}
-
-fn in_range(name: &str, x: f64, min: f64, max: f64) -> Result<f64, String> {
-    if (min..=max).contains(&finite(name, x)?) {
-        Ok(x)
-    } else {
-        Err(format!(
-            "{name} = {x} is out of range: it must be in [{min}, {max}]"
-        ))
-    }
-}
-
-fn in_half_open(name: &str, x: f64, min: f64, max: f64) -> Result<f64, String> {
-    if finite(name, x)? > min && x <= max {
-        Ok(x)
-    } else {
-        Err(format!(
-            "{name} = {x} is out of range: it must be in ({min}, {max}]"
-        ))
-    }
-}
-
-fn integer_in_range(name: &str, x: f64, min: usize, max: usize) -> Result<usize, String> {
-    let x = in_range(name, x, min as f64, max as f64)?;
-    if x.fract() == 0.0 {
-        Ok(x as usize)
-    } else {
-        Err(format!("{name} = {x} is not an integer"))
     }
 }
 

@@ -22,6 +22,7 @@ pub mod integrator;
 pub mod opensim;
 pub mod plant;
 pub mod pose;
+pub mod releases;
 pub mod stops;
 pub mod support;
 pub mod system;
@@ -29,3 +30,4 @@ pub mod variability;
 pub mod walker;
 
 pub use plant::{Parameters, Plant};
+pub use releases::RELEASES;

@@ -386,7 +386,7 @@ fn ground_pelvis() -> String {
 mod tests {
     use super::*;
     use crate::Plant;
-    use fmi2::Model;
+    use legsim_model::Model;
 
     #[test]
     fn the_model_is_well_formed_and_names_every_coordinate_once() {

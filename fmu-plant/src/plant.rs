@@ -3,7 +3,9 @@
 
 use std::sync::LazyLock;
 
-use fmi2::{Causality, DefaultExperiment, Logger, Model, ModelInfo, Status, Variability, Variable};
+use legsim_model::{
+    Causality, DefaultExperiment, Logger, Model, ModelInfo, Status, Variability, Variable,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::actuator::Actuator;
@@ -397,7 +399,7 @@ impl Plant {
         match info
             .variables
             .iter()
-            .find(|v| v.causality == fmi2::Causality::Output && !(v.get)(self).is_finite())
+            .find(|v| v.causality == legsim_model::Causality::Output && !(v.get)(self).is_finite())
         {
             Some(v) => {
                 log.error(format_args!(
@@ -442,17 +444,9 @@ fn output(
     }
 }
 
-/// `v` if it lies in `[lo, hi]` (NaN never does).
-fn within(name: &str, v: f64, lo: f64, hi: f64) -> Result<f64, String> {
-    if (lo..=hi).contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!("{name} must be in [{lo}, {hi}], got {v}"))
-    }
-}
-
-/// A fixed parameter with its declared bounds `(min, max)`: the setter refuses values outside
-/// them (and NaN), and the same bounds go into modelDescription.xml.
+/// A fixed parameter with its declared bounds `(min, max)`, stated once: they go into
+/// modelDescription.xml, and the model core refuses values outside them (and NaN) before the
+/// setter, a plain field write, runs.
 macro_rules! param {
     ($name:literal, $unit:expr, $desc:literal, $bounds:expr, $($field:ident).+) => {
         parameter(
@@ -461,8 +455,7 @@ macro_rules! param {
             { let d = DEFAULT; d.$($field).+ },
             |m| m.params.$($field).+,
             |m, v| {
-                let (lo, hi) = $bounds;
-                m.params.$($field).+ = within($name, v, lo, hi)?;
+                m.params.$($field).+ = v;
                 Ok(())
             },
         )
@@ -479,8 +472,7 @@ macro_rules! tunable {
         let mut v = param!($name, $unit, $desc, $bounds, $($field).+);
         v.variability = Variability::Tunable;
         v.set = Some(|m, v| {
-            let (lo, hi) = $bounds;
-            m.params.$($field).+ = within($name, v, lo, hi)?;
+            m.params.$($field).+ = v;
             m.retune();
             Ok(())
         });
@@ -534,9 +526,6 @@ static INFO: LazyLock<ModelInfo<Plant>> = LazyLock::new(|| {
     .min(0.0)
     .max(f64::from(i32::MAX))
     .setter(|m, v| {
-        if !(0.0..=f64::from(i32::MAX)).contains(&v) {
-            return Err(format!("seed must be in [0, {}], got {v}", i32::MAX));
-        }
         m.params.variability.seed = v as u64;
         Ok(())
     });
@@ -717,9 +706,8 @@ static INFO: LazyLock<ModelInfo<Plant>> = LazyLock::new(|| {
         model_name: "ProsthesisPlant",
         description: "Planar powered transfemoral prosthesis (Open-Source Leg ankle drive with its speed-torque envelope and range-of-motion stops, PD-controlled knee) on a treadmill, residual limb prescribed from a normative stride or walking under the subject's hip impedance (residual_limb), gait2d foot contact, seeded human variability",
         author: "legsim contributors",
-        // The model's interface version (tools/legsim/tests/interface_versions.rs), not the
-        // crate's: it changes with the GUID and only with it.
-        version: "0.4.0",
+        // The model's interface version, not the crate's: the newest of its releases.
+        version: legsim_model::current_version(crate::releases::RELEASES),
         copyright: "legsim contributors",
         license: "MIT OR Apache-2.0",
         log_categories: &[],

@@ -62,7 +62,7 @@ impl Pose {
 mod tests {
     use super::*;
     use crate::Plant;
-    use fmi2::Model;
+    use legsim_model::Model;
 
     #[test]
     fn a_standing_chain_hangs_straight_below_the_hip() {

@@ -15,24 +15,9 @@ pub const MESSAGE_CAPACITY: usize = 1024;
 /// Longest category name (without NUL) a model may declare.
 pub const CATEGORY_CAPACITY: usize = 63;
 
-/// The layer's own categories, in bit order (bit i of the mask).
-pub const LAYER_CATEGORIES: [(&str, &str); 6] = [
-    (
-        "logEvents",
-        "Events: heel strikes, mode changes, state transitions of the FMU",
-    ),
-    ("logStatusWarning", "Messages with status fmi2Warning"),
-    ("logStatusDiscard", "Messages with status fmi2Discard"),
-    ("logStatusError", "Messages with status fmi2Error"),
-    ("logStatusFatal", "Messages with status fmi2Fatal"),
-    (
-        "logAll",
-        "Every message, including those of undeclared categories",
-    ),
-];
+/// The layer's own categories, in bit order (bit i of the mask); declared in the model core.
+pub use legsim_model::logger::{LAYER_CATEGORIES, MAX_CATEGORIES};
 const LOG_ALL: usize = 5;
-/// The mask has one bit per category, so layer plus model categories must fit in it.
-pub const MAX_CATEGORIES: usize = 64;
 
 /// Where log messages go: the master's callback, filtered by the enabled categories.
 pub struct LogContext {

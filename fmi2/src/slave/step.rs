@@ -118,13 +118,6 @@ pub unsafe fn get_real_output_derivatives<M: Model>(
     }
 }
 
-/// Relative tolerance for communication points and constant step sizes.
-const TIME_TOLERANCE: f64 = 1e-9;
-
-fn same_time(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(1.0)
-}
-
 /// Synchronous: returns once the step is done, never `fmi2Pending`.
 ///
 /// # Safety
@@ -161,46 +154,14 @@ pub unsafe fn do_step<M: Model>(
 }
 
 fn step_arguments_valid<M: Model>(inst: &mut Instance<M>, t: f64, h: f64) -> bool {
-    const F: &str = "fmi2DoStep";
-    if !t.is_finite() {
-        inst.log_error(format_args!(
-            "{F}: currentCommunicationPoint must be finite, got {t}"
-        ));
-        return false;
-    }
-    if !(h > 0.0 && h.is_finite()) {
-        inst.log_error(format_args!(
-            "{F}: communicationStepSize must be finite and > 0, got {h}"
-        ));
-        return false;
-    }
-    if !(t + h).is_finite() {
-        inst.log_error(format_args!(
-            "{F}: currentCommunicationPoint + communicationStepSize overflows ({t:e} + {h:e})"
-        ));
-        return false;
-    }
-    if !same_time(inst.layer.time, t) {
-        inst.log_error(format_args!(
-            "{F}: currentCommunicationPoint {t} does not match the FMU's time {}",
-            inst.layer.time
-        ));
-        return false;
-    }
-    if !M::info().can_handle_variable_communication_step_size {
-        match inst.layer.fixed_step {
-            None => inst.layer.fixed_step = Some(h),
-            Some(h0) if (h - h0).abs() <= TIME_TOLERANCE * h0 => {}
-            Some(h0) => {
-                inst.log_error(format_args!(
-                    "{F}: step size {h} differs from the first one {h0} \
-                     (canHandleVariableCommunicationStepSize=false)"
-                ));
-                return false;
-            }
+    let time = inst.layer.time;
+    match rules::check_step::<M>(time, t, h, &mut inst.layer.fixed_step) {
+        Ok(()) => true,
+        Err(refusal) => {
+            inst.log_error(format_args!("fmi2DoStep: {refusal}"));
+            false
         }
     }
-    true
 }
 
 /// # Safety

@@ -2,22 +2,6 @@
 //! setters ([`crate::model::TextAccess`]). Safe code; the C pointers are read in `values.rs`.
 
 use super::*;
-use crate::model::TextSetter;
-
-/// A String variable's declared start text and the setter that applies it.
-pub(super) struct TextStart<M> {
-    pub start: &'static str,
-    pub set: TextSetter<M>,
-}
-
-/// The start text of `var` with its setter, if it is a String variable that has both.
-pub(super) fn start_of<M>(var: &Variable<M>) -> Option<TextStart<M>> {
-    let text = var.text.as_ref()?;
-    Some(TextStart {
-        start: text.start?,
-        set: text.set?,
-    })
-}
 
 impl<M: Model> Instance<M> {
     /// Copies the texts of `vrs` into [`Instance::texts`] (each NUL-terminated) and stores a

@@ -43,11 +43,11 @@ pub fn get(c: &Controller, name: &str) -> f64 {
     (Controller::info().variables[vr(name) as usize].get)(c)
 }
 
+/// Sets one value as the layer does: checked against the declaration, then the setter.
 pub fn set(c: &mut Controller, name: &str, value: f64) -> Result<(), String> {
-    let set = Controller::info().variables[vr(name) as usize]
-        .set
-        .unwrap_or_else(|| panic!("{name} has no setter"));
-    set(c, value)
+    let var = &Controller::info().variables[vr(name) as usize];
+    assert!(var.set.is_some(), "{name} has no setter");
+    var.write(c, value)
 }
 
 /// Set a tunable parameter the way the layer does in step mode: single check, cross check,

@@ -22,7 +22,9 @@ pub use strings::{MAX_PREFIX, Strings};
 
 use std::sync::LazyLock;
 
-use fmi2::{Causality, DefaultExperiment, Logger, Model, ModelInfo, Status, Variability, Variable};
+use legsim_model::{
+    Causality, DefaultExperiment, Logger, Model, ModelInfo, Status, Variability, Variable,
+};
 use serde::{Deserialize, Serialize};
 
 pub(crate) fn info_base<M>(

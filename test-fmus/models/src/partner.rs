@@ -7,8 +7,8 @@
 
 use std::sync::LazyLock;
 
-use fmi2::{Causality, Logger, Model, ModelInfo, Status, Variability, Variable};
 use impedance_controller::Controller;
+use legsim_model::{Causality, Logger, Model, ModelInfo, Status, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -153,7 +153,7 @@ impl Model for PartnerController {
 
     fn new(resource_location: Option<&std::path::Path>) -> Self {
         // Our controller with its own start values (Set B), before the partner's are applied.
-        let inner = fmi2::slave::model_with_start_values::<Controller>(resource_location)
+        let inner = legsim_model::rules::model_with_start_values::<Controller>(resource_location)
             .unwrap_or_else(|_| Controller::new(resource_location));
         PartnerController(inner)
     }

@@ -8,7 +8,7 @@
 
 use std::sync::LazyLock;
 
-use fmi2::{Causality, Logger, Model, ModelInfo, Status, Variability, Variable};
+use legsim_model::{Causality, Logger, Model, ModelInfo, Status, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
 /// The longest `prefix` the model accepts, in bytes (so a refused set can be tested).

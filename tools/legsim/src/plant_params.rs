@@ -65,11 +65,13 @@ fn parse_value(text: &str) -> Result<f64> {
 
 fn set_plant_parameter(plant: &mut Plant, name: &str, value: f64) -> Result<()> {
     let info = <Plant as Model>::info();
-    let setter = info
+    let var = info
         .value_reference(name)
-        .and_then(|vr| info.variables[vr as usize].set)
+        .map(|vr| &info.variables[vr as usize])
+        .filter(|var| var.set.is_some())
         .with_context(|| format!("the plant has no settable variable `{name}`"))?;
-    setter(plant, value).map_err(|e| anyhow!("plant.{name}: {e}"))
+    var.write(plant, value)
+        .map_err(|e| anyhow!("plant.{name}: {e}"))
 }
 
 /// The plant's log has nothing to say here.

@@ -1,20 +1,24 @@
 //! The versioning policy of the shipped FMUs: the GUID (a hash of the interface) and the
 //! modelDescription `version` change together, and only together.
 //!
-//! [`RELEASED`] lists every (model, version, GUID) ever released. The test fails when
-//! - the current GUID is not the one registered for the current version (the interface
-//!   changed: bump the model's `version` and register the new pair), or
-//! - the current version is not registered (register it), or
-//! - the table gives one version two GUIDs or one GUID two versions (a version bump without an
-//!   interface change, or an interface change without a bump).
+//! Each model keeps every release it ever made, (version, GUID) oldest first, in its
+//! `RELEASES` (fmu-controller/src/releases.rs, fmu-plant/src/releases.rs), and takes its
+//! `version` from the newest. The test fails when
+//! - the current GUID is not the newest release's (the interface changed: append a release;
+//!   the message gives the line), or is an older release's;
+//! - the registry gives one version two GUIDs or one GUID two versions (a version bump without
+//!   an interface change, or an interface change without a bump);
+//! - a released pair changed (the pairs below were released and must stay as they are).
 //!
 //! Print the current pairs with `cargo test -p legsim --test interface_versions -- --nocapture`.
 
 use fmi2::Model;
 use fmi2::description::guid;
+use legsim_model::{Released, check_releases};
 
-/// (model identifier, version, GUID), oldest first. Append; never edit a released line.
-const RELEASED: &[(&str, &str, &str)] = &[
+/// Every (model, version, GUID) released before the registries moved into the models: the
+/// registries must still hold them, unchanged.
+const RELEASED_BEFORE: &[(&str, &str, &str)] = &[
     (
         "ImpedanceController",
         "0.1.0",
@@ -25,28 +29,21 @@ const RELEASED: &[(&str, &str, &str)] = &[
         "0.1.0",
         "{afaf63dd-bfb0-84dd-83a4-5869b90bacd2}",
     ),
-    // eq_blend, phase_mode, thigh_angle and the thigh_* parameters.
     (
         "ImpedanceController",
         "0.2.0",
         "{a97c3740-8b54-88c2-b790-7a1e2f30de11}",
     ),
-    // stride_period and belt_speed tunable; every parameter bounded.
     (
         "ProsthesisPlant",
         "0.2.0",
         "{51cce96c-804e-86c0-9cfa-347befdcb274}",
     ),
-    // The reference device (DC-motor envelope, stops, energy ledger), human variability, and
-    // residual_limb (the walker: hip impedance, handrail), gait_pattern (Schwartz VerySlow) with
-    // their outputs; all appended after the 0.2.0 variables (no value reference moved).
     (
         "ProsthesisPlant",
         "0.3.0",
         "{11256198-e58f-87d2-b259-4631602b9aea}",
     ),
-    // The knee's range of motion (knee_extension_limit, knee_flexion_limit, knee_stop_torque),
-    // appended after the 0.3.0 variables.
     (
         "ProsthesisPlant",
         "0.4.0",
@@ -54,54 +51,57 @@ const RELEASED: &[(&str, &str, &str)] = &[
     ),
 ];
 
-fn check<M: Model>() {
+fn check<M: Model>(releases: &[Released]) {
     let info = M::info();
     let (id, version, current) = (info.model_identifier, info.version, guid::<M>());
     println!("(\"{id}\", \"{version}\", \"{current}\"),");
-    let registered = RELEASED
-        .iter()
-        .find(|(m, v, _)| *m == id && *v == version)
-        .map(|(_, _, g)| *g);
-    match registered {
-        Some(g) => assert_eq!(
-            g, current,
-            "{id} {version}: the interface changed (GUID {current}, released as {g}); bump the \
-             model's version and add (\"{id}\", NEW_VERSION, \"{current}\") to RELEASED"
-        ),
-        None => {
-            let same_interface = RELEASED.iter().find(|(m, _, g)| *m == id && *g == current);
-            match same_interface {
-                Some((_, old, _)) => panic!(
-                    "{id}: version {version} has the interface of released version {old} \
-                     (GUID {current}); the version changes only with the interface"
-                ),
-                None => panic!(
-                    "{id} {version} (GUID {current}) is not registered: add \
-                     (\"{id}\", \"{version}\", \"{current}\") to RELEASED"
-                ),
-            }
-        }
+    if let Err(problem) = check_releases::<M>(releases) {
+        panic!("{problem}");
     }
-}
-
-#[test]
-fn released_table_is_one_to_one() {
-    for (i, (m, v, g)) in RELEASED.iter().enumerate() {
-        for (m2, v2, g2) in &RELEASED[..i] {
-            if m == m2 {
-                assert!(v != v2, "{m} {v} is registered twice");
-                assert!(g != g2, "{m}: versions {v2} and {v} share the GUID {g}");
-            }
-        }
+    for &(_, v, g) in RELEASED_BEFORE.iter().filter(|(m, _, _)| *m == id) {
+        assert!(
+            releases.iter().any(|r| r.version == v && r.guid == g),
+            "{id} {v} ({g}) was released and must stay in its RELEASES unchanged"
+        );
     }
 }
 
 #[test]
 fn controller_version_follows_its_interface() {
-    check::<impedance_controller::Controller>();
+    check::<impedance_controller::Controller>(impedance_controller::RELEASES);
 }
 
 #[test]
 fn plant_version_follows_its_interface() {
-    check::<prosthesis_plant::Plant>();
+    check::<prosthesis_plant::Plant>(prosthesis_plant::RELEASES);
+}
+
+/// The policy itself: a changed interface, a reused GUID and a reused version are refused.
+#[test]
+fn the_registry_check_refuses_what_the_policy_forbids() {
+    use impedance_controller::Controller;
+    let current = guid::<Controller>();
+    let newest = Released {
+        version: "0.2.0",
+        guid: Box::leak(current.clone().into_boxed_str()),
+    };
+    let old = Released {
+        version: "0.1.0",
+        guid: "{66d8fcf8-79a1-83a7-830c-3d051c3a9dcf}",
+    };
+    assert!(check_releases::<Controller>(&[old, newest]).is_ok());
+    let changed = check_releases::<Controller>(&[old]).unwrap_err();
+    assert!(changed.contains("append"), "{changed}");
+    let same_guid = Released {
+        version: "0.3.0",
+        ..newest
+    };
+    let err = check_releases::<Controller>(&[old, newest, same_guid]).unwrap_err();
+    assert!(err.contains("share the GUID"), "{err}");
+    let same_version = Released {
+        guid: "{00000000-0000-8000-8000-000000000000}",
+        ..old
+    };
+    let err = check_releases::<Controller>(&[old, same_version, newest]).unwrap_err();
+    assert!(err.contains("registered twice"), "{err}");
 }

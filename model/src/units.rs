@@ -4,10 +4,13 @@
 /// the base unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BaseUnit {
+    /// The exponents, in the order of [`BASE_NAMES`].
     pub exponents: [i8; 8],
+    /// Value in the base unit = factor * value in this unit.
     pub factor: f64,
 }
 
+/// The attribute names of the base units, in the order of [`BaseUnit::exponents`].
 pub const BASE_NAMES: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
 
 const fn si(kg: i8, m: i8, s: i8, rad: i8) -> BaseUnit {
@@ -78,6 +81,7 @@ const TABLE: &[(&str, BaseUnit)] = &[
     ("N.m/A", si_electric(1, 2, -2, -1)),
 ];
 
+/// The base unit of a unit name of the table; `None` for a name not in it.
 pub fn base_unit(name: &str) -> Option<BaseUnit> {
     TABLE.iter().find(|(n, _)| *n == name).map(|(_, u)| *u)
 }
