@@ -1,12 +1,10 @@
 //! `legsim-cosim`: the SSP 1.0 reader and the built-in FMI 2.0 / 3.0 Co-Simulation master behind
 //! `legsim run`. See README.md for the supported SSP subset, the coupling schemes and row
-//! timing, the parameter-set rules and the failure behaviour. The FMI calls go through the
-//! importers of `fmi2` and `legsim-fmi3`; this crate has no `unsafe`.
+//! timing, the parameter-set rules and the failure behaviour. FMUs are opened and called
+//! through the importer, `legsim-import`; this crate has no `unsafe`.
 #![forbid(unsafe_code)]
 
 pub mod archive;
-pub mod component;
-pub mod fmu;
 pub mod interrupt;
 pub mod master;
 pub mod output;
@@ -14,6 +12,9 @@ pub mod params;
 pub mod recorder;
 pub mod ssp;
 
+/// The importer's FMU of either version and its FMI 2.0 FMU (`legsim-import`), where the
+/// master and the tools have always found them.
+pub use legsim_import::{component, fmu};
 pub use master::{
     Coupling, MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, Rollback, RunOptions, RunSummary,
     check_assignments, check_options, run, run_to_file, run_to_output,

@@ -5,8 +5,8 @@ use std::path::Path;
 use anyhow::{Context, Result, anyhow, bail};
 use fmi2::import::{Instance, InstanceOptions, ScalarType};
 use fmi2::{Causality, Variability};
-use legsim_cosim::fmu::Fmu;
 use legsim_cosim::ssp::{ParameterValue, parse_ssv};
+use legsim_import::fmu::Fmu;
 
 use crate::mapping::{NameMapping, Resolved};
 

@@ -8,7 +8,7 @@ use std::time::Duration;
 use anyhow::{Context, Result, anyhow, bail};
 use fmi2::Causality;
 use fmi2::import::Instance;
-use legsim_cosim::fmu::Fmu;
+use legsim_import::fmu::Fmu;
 
 use crate::controller::{ParamAssignment, open_and_initialize, real_vrs};
 use crate::protocol::{CommandFrame, HELLO, SENSOR_FRAME_LEN, SensorFrame, is_newer};

@@ -66,6 +66,7 @@ impl Fmu {
         })
     }
 
+    /// The Co-Simulation `modelIdentifier` (the binary's name); empty if not declared.
     pub fn model_identifier(&self) -> &str {
         self.description
             .co_simulation_identifier()
@@ -127,13 +128,16 @@ fn load_fmi3(root: &Path, description: &ModelDescription) -> Result<fmi3::Librar
 
 /// One instance of either version.
 pub enum Instance {
+    /// An FMI 2.0 instance (`fmi2::import`).
     Fmi2(fmi2::import::Instance),
+    /// An FMI 3.0 instance (`legsim_fmi3::import`).
     Fmi3(fmi3::Instance),
 }
 
 macro_rules! delegate {
     ($(fn $name:ident(&mut self $(, $arg:ident: $t:ty)*) -> $ret:ty;)*) => {
         $(
+            #[doc = concat!("`", stringify!($name), "` of the instance's FMI version.")]
             pub fn $name(&mut self $(, $arg: $t)*) -> $ret {
                 match self {
                     Instance::Fmi2(i) => i.$name($($arg),*),
@@ -161,6 +165,7 @@ impl Instance {
         fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
     }
 
+    /// The instance name given at instantiation.
     pub fn name(&self) -> &str {
         match self {
             Instance::Fmi2(i) => i.name(),

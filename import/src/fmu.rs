@@ -16,11 +16,15 @@ pub const PLATFORM: &str = if cfg!(target_pointer_width = "64") {
     "linux32"
 };
 
+/// An FMI 2.0 FMU: its description and its loaded binary (the unpacked directory lives as
+/// long as the `Fmu`).
 #[derive(Debug)]
 pub struct Fmu {
     root: PathBuf,
     _unpacked: Option<Unpacked>,
+    /// The modelDescription.xml, read and checked.
     pub description: ModelDescription,
+    /// The binary, shared by every instance.
     pub library: Arc<Library>,
 }
 
@@ -53,12 +57,14 @@ impl Fmu {
         })
     }
 
+    /// The Co-Simulation `modelIdentifier` (the binary's name); empty if not declared.
     pub fn model_identifier(&self) -> &str {
         self.description
             .co_simulation_identifier()
             .unwrap_or_default()
     }
 
+    /// The FMU's `resources/` directory (passed to instances as `fmuResourceLocation`).
     pub fn resources(&self) -> PathBuf {
         self.root.join("resources")
     }
