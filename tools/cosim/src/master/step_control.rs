@@ -15,7 +15,11 @@ use anyhow::{Context, Result, bail};
 use fmi2::Status;
 use fmi2::import::{ModelDescription, SavedState};
 
-use super::{Kind, Link, Member, Plan, Progress, Stage, couple, link_name};
+use super::Plan;
+use super::buffers::Kind;
+use super::members::Member;
+use super::progress::Progress;
+use super::stages::{Link, Stage, couple, link_name};
 use crate::component::Instance;
 use crate::recorder::Recorder;
 

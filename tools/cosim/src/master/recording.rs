@@ -1,0 +1,157 @@
+//! The recorded columns: which instance buffer or coupling-stage read holds each value at a
+//! communication point.
+
+use anyhow::{Context, Result, anyhow};
+use fmi2::Causality;
+use fmi2::import::CallError;
+
+use super::buffers::{Buffers, Kind, Slot, kind_of};
+use super::members::{Member, member_index};
+use super::stages::{Link, Stage};
+use crate::component::Instance;
+use crate::recorder::Cell;
+
+/// Where a recorded column's value is after the coupling at `t`.
+#[derive(Debug, Clone, Copy)]
+enum Source {
+    /// Read by the recording: instance, slot in its buffers.
+    Own(usize, Slot),
+    /// Read by a coupling stage and unchanged since: stage, instance, slot in its reads.
+    Stage(usize, usize, Slot),
+}
+
+/// The recorded columns, resolved to per-instance read buffers.
+pub(super) struct Recording {
+    pub(super) columns: Vec<String>,
+    buffers: Vec<Buffers>,
+    sources: Vec<Source>,
+}
+
+fn default_columns(members: &[Member]) -> Vec<String> {
+    members
+        .iter()
+        .flat_map(|m| {
+            m.description()
+                .variables
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+                .map(move |v| format!("{}.{}", m.name, v.name))
+        })
+        .collect()
+}
+
+/// The stage read of output `vr` (of `kind`) of `instance` that still holds its value after
+/// the coupling: a link's source read whose directly depended-on inputs are not set by that
+/// stage or any later one.
+fn stage_source(
+    instance: usize,
+    kind: Kind,
+    vr: u32,
+    reuse: &Reuse,
+    members: &[Member],
+) -> Option<Source> {
+    let d = members[instance].description();
+    reuse
+        .links
+        .iter()
+        .zip(reuse.stages_of)
+        .filter(|(l, _)| {
+            l.from == instance
+                && d.variables[l.output].value_reference == vr
+                && kind_of(&d.variables[l.output]).ok() == Some(kind)
+        })
+        .find_map(|(l, &s)| {
+            let deps: Vec<u32> = d
+                .direct_input_dependencies(l.output)
+                .iter()
+                .map(|&i| d.variables[i].value_reference)
+                .collect();
+            let set_later = reuse.stages[s..].iter().any(|stage| {
+                let w = &stage.writes[instance];
+                [&w.real_vrs, &w.int_vrs, &w.bool_vrs, &w.text_vrs]
+                    .iter()
+                    .any(|vrs| vrs.iter().any(|v| deps.contains(v)))
+            });
+            let reads = &reuse.stages[s].reads[instance];
+            let index = match kind {
+                Kind::Real => reads.real_vrs.iter().position(|&v| v == vr),
+                Kind::Int => reads.int_vrs.iter().position(|&v| v == vr),
+                Kind::Bool => reads.bool_vrs.iter().position(|&v| v == vr),
+                Kind::Text => reads.text_vrs.iter().position(|&v| v == vr),
+            }?;
+            (!set_later).then_some(Source::Stage(s, instance, Slot { kind, index }))
+        })
+}
+
+/// What [`stage_source`] needs of the coupling.
+pub(super) struct Reuse<'a> {
+    pub(super) links: &'a [Link],
+    pub(super) stages_of: &'a [usize],
+    pub(super) stages: &'a [Stage],
+}
+
+/// The recording of `record` (`None`: every output of every component).
+pub(super) fn build_recording(
+    members: &[Member],
+    record: Option<&[String]>,
+    reuse: &Reuse,
+) -> Result<Recording> {
+    let requested = match record {
+        Some(r) => r.to_vec(),
+        None => default_columns(members),
+    };
+    let mut buffers: Vec<Buffers> = members.iter().map(|_| Buffers::default()).collect();
+    let mut sources = Vec::new();
+    let mut columns = Vec::with_capacity(requested.len());
+    for column in &requested {
+        let (m, variable) = record_target(members, column)?;
+        // The header is always INSTANCE.VARIABLE (the contract's), also for a bare name.
+        columns.push(format!("{}.{variable}", members[m].name));
+        let (_, var) = members[m]
+            .variable(variable)
+            .with_context(|| format!("--record {column:?}"))?;
+        let kind = kind_of(var)?;
+        let source = stage_source(m, kind, var.value_reference, reuse, members)
+            .unwrap_or_else(|| Source::Own(m, buffers[m].slot(kind, var.value_reference)));
+        sources.push(source);
+    }
+    Ok(Recording {
+        columns,
+        buffers,
+        sources,
+    })
+}
+
+/// The instance and variable of a `--record` column: `INSTANCE.VARIABLE`, or in a system of
+/// one component (one FMU run alone) also the bare variable name.
+fn record_target<'c>(members: &[Member], column: &'c str) -> Result<(usize, &'c str)> {
+    if let [only] = members {
+        let bare = column
+            .strip_prefix(only.name.as_str())
+            .and_then(|rest| rest.strip_prefix('.'));
+        return Ok((0, bare.unwrap_or(column)));
+    }
+    let (instance, variable) = column
+        .split_once('.')
+        .ok_or_else(|| anyhow!("--record {column:?}: expected INSTANCE.VARIABLE"))?;
+    let m = member_index(members, instance).with_context(|| format!("--record {column:?}"))?;
+    Ok((m, variable))
+}
+
+impl Recording {
+    /// Gets the recorded values that no stage read holds.
+    pub(super) fn read(&mut self, instances: &mut [Instance]) -> Result<(), CallError> {
+        for (buffers, instance) in self.buffers.iter_mut().zip(instances.iter_mut()) {
+            buffers.read(instance)?;
+        }
+        Ok(())
+    }
+
+    /// The row's cells in column order.
+    pub(super) fn values<'a>(&'a self, stages: &'a [Stage]) -> impl Iterator<Item = Cell<'a>> + 'a {
+        self.sources.iter().map(move |&source| match source {
+            Source::Own(m, slot) => self.buffers[m].value(slot),
+            Source::Stage(s, m, slot) => stages[s].reads[m].value(slot),
+        })
+    }
+}

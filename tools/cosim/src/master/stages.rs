@@ -1,0 +1,232 @@
+//! Connections resolved to instances and variables, and grouped into the coupling stages that
+//! run at every communication point.
+
+use anyhow::{Context, Result, bail};
+use fmi2::Causality;
+use fmi2::import::CallError;
+
+use super::Coupling;
+use super::buffers::{Buffers, Kind, Slot, kind_of};
+use super::members::{Member, member_index};
+use crate::component::Instance;
+use crate::ssp::SystemStructure;
+
+/// One resolved connection: from a slot of the stage's reads of one instance to a slot of the
+/// stage's writes of another.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Copy {
+    pub(super) from: usize,
+    pub(super) from_slot: Slot,
+    pub(super) to: usize,
+    pub(super) to_slot: Slot,
+}
+
+/// A set of connections executed together.
+#[derive(Debug)]
+pub(super) struct Stage {
+    pub(super) reads: Vec<Buffers>,
+    pub(super) writes: Vec<Buffers>,
+    pub(super) copies: Vec<Copy>,
+}
+
+impl Stage {
+    fn new(instances: usize) -> Stage {
+        Stage {
+            reads: (0..instances).map(|_| Buffers::default()).collect(),
+            writes: (0..instances).map(|_| Buffers::default()).collect(),
+            copies: Vec::new(),
+        }
+    }
+
+    /// Gets the sources, copies, sets the targets: all reads come before the first set.
+    fn execute(&mut self, instances: &mut [Instance]) -> Result<(), CallError> {
+        for (buffers, instance) in self.reads.iter_mut().zip(instances.iter_mut()) {
+            buffers.read(instance)?;
+        }
+        for c in &self.copies {
+            let src = &self.reads[c.from];
+            let dst = &mut self.writes[c.to];
+            match c.to_slot.kind {
+                Kind::Real => dst.real[c.to_slot.index] = src.real[c.from_slot.index],
+                Kind::Int => dst.int[c.to_slot.index] = src.int[c.from_slot.index],
+                Kind::Bool => dst.boolean[c.to_slot.index] = src.boolean[c.from_slot.index],
+                // In place: allocates only when a longer text than before arrives.
+                Kind::Text => dst.text[c.to_slot.index].clone_from(&src.text[c.from_slot.index]),
+            }
+        }
+        for (buffers, instance) in self.writes.iter().zip(instances.iter_mut()) {
+            buffers.write(instance)?;
+        }
+        Ok(())
+    }
+}
+
+/// A connection resolved to instance and variable indices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Link {
+    pub(super) from: usize,
+    pub(super) output: usize,
+    pub(super) to: usize,
+    pub(super) input: usize,
+}
+
+/// The element-to-element connections of `system`, checked: output to input, same type, one
+/// connection per input. Connections from system parameters are left to the assignments.
+pub(super) fn resolve_links(system: &SystemStructure, members: &[Member]) -> Result<Vec<Link>> {
+    let mut links = Vec::new();
+    for c in &system.connections {
+        let context = || format!("connection {} -> {}", c.start, c.end);
+        let (Some(start), Some(end)) = (&c.start.element, &c.end.element) else {
+            let is_parameter = c.start.element.is_none()
+                && system.system_connectors.iter().any(|s| {
+                    s.name == c.start.connector && s.kind == crate::ssp::ConnectorKind::Parameter
+                });
+            if is_parameter {
+                continue; // routed as a parameter before initialization
+            }
+            bail!(
+                "{}: connections to system connectors are supported only from parameters",
+                context()
+            );
+        };
+        let from = member_index(members, start).with_context(context)?;
+        let to = member_index(members, end).with_context(context)?;
+        let (output, out_var) = members[from]
+            .variable(&c.start.connector)
+            .with_context(context)?;
+        let (input, in_var) = members[to]
+            .variable(&c.end.connector)
+            .with_context(context)?;
+        if out_var.causality != Causality::Output {
+            bail!("{}: {} is not an output", context(), c.start);
+        }
+        if in_var.causality != Causality::Input {
+            bail!("{}: {} is not an input", context(), c.end);
+        }
+        if kind_of(out_var)? != kind_of(in_var)? {
+            bail!(
+                "{}: the types differ ({:?} vs {:?})",
+                context(),
+                out_var.scalar_type,
+                in_var.scalar_type
+            );
+        }
+        if links.iter().any(|l: &Link| l.to == to && l.input == input) {
+            bail!("{}: {} already has a connection", context(), c.end);
+        }
+        links.push(Link {
+            from,
+            output,
+            to,
+            input,
+        });
+    }
+    Ok(links)
+}
+
+/// The stage of each link: 0 for Jacobi; for Gauss-Seidel one more than the latest link that
+/// feeds an input its source output depends on directly.
+pub(super) fn link_stages(
+    links: &[Link],
+    members: &[Member],
+    coupling: Coupling,
+) -> Result<Vec<usize>> {
+    if coupling == Coupling::Jacobi {
+        return Ok(vec![0; links.len()]);
+    }
+    let feeds: Vec<Vec<usize>> = links
+        .iter()
+        .map(|l| {
+            let deps = members[l.from]
+                .description()
+                .direct_input_dependencies(l.output);
+            links
+                .iter()
+                .enumerate()
+                .filter(|(_, m)| m.to == l.from && deps.contains(&m.input))
+                .map(|(j, _)| j)
+                .collect()
+        })
+        .collect();
+    let mut stage = vec![None; links.len()];
+    for i in 0..links.len() {
+        stage_of(i, &feeds, &mut stage, &mut Vec::new(), links, members)?;
+    }
+    Ok(stage.into_iter().map(|s| s.unwrap_or(0)).collect())
+}
+
+/// `from.output -> to.input`, for messages.
+pub(super) fn link_name(link: &Link, members: &[Member]) -> String {
+    let from = &members[link.from];
+    let to = &members[link.to];
+    format!(
+        "{}.{} -> {}.{}",
+        from.name,
+        from.description().variables[link.output].name,
+        to.name,
+        to.description().variables[link.input].name
+    )
+}
+
+fn stage_of(
+    i: usize,
+    feeds: &[Vec<usize>],
+    stage: &mut [Option<usize>],
+    path: &mut Vec<usize>,
+    links: &[Link],
+    members: &[Member],
+) -> Result<usize> {
+    if let Some(s) = stage[i] {
+        return Ok(s);
+    }
+    if let Some(start) = path.iter().position(|&p| p == i) {
+        let cycle: Vec<String> = path[start..]
+            .iter()
+            .map(|&j| link_name(&links[j], members))
+            .collect();
+        bail!(
+            "algebraic loop (direct feedthrough around a cycle): {}",
+            cycle.join(", ")
+        );
+    }
+    path.push(i);
+    let mut s = 0;
+    for &j in &feeds[i] {
+        s = s.max(stage_of(j, feeds, stage, path, links, members)? + 1);
+    }
+    path.pop();
+    stage[i] = Some(s);
+    Ok(s)
+}
+
+/// The stages with their buffers and copies; `stages_of` is [`link_stages`]'s answer.
+pub(super) fn build_stages(
+    links: &[Link],
+    stages_of: &[usize],
+    members: &[Member],
+) -> Result<Vec<Stage>> {
+    let count = stages_of.iter().copied().max().map_or(0, |m| m + 1);
+    let mut stages: Vec<Stage> = (0..count).map(|_| Stage::new(members.len())).collect();
+    for (link, &s) in links.iter().zip(stages_of) {
+        let out_var = &members[link.from].description().variables[link.output];
+        let in_var = &members[link.to].description().variables[link.input];
+        let stage = &mut stages[s];
+        let from_slot = stage.reads[link.from].slot(kind_of(out_var)?, out_var.value_reference);
+        let to_slot = stage.writes[link.to].slot(kind_of(in_var)?, in_var.value_reference);
+        stage.copies.push(Copy {
+            from: link.from,
+            from_slot,
+            to: link.to,
+            to_slot,
+        });
+    }
+    Ok(stages)
+}
+
+/// Runs every coupling stage, in order.
+pub(super) fn couple(stages: &mut [Stage], instances: &mut [Instance]) -> Result<(), CallError> {
+    for stage in stages {
+        stage.execute(instances)?;
+    }
+    Ok(())
+}
