@@ -9,6 +9,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use fmi2::Model;
 
@@ -132,4 +133,158 @@ pub fn partner_controller_fmu(dir: &Path) -> PathBuf {
         "legsim_test_fmu_partner_controller",
     );
     pack_fmu::<crate::PartnerController>(&so, dir)
+}
+
+/// A test model that [`fmus`] builds and packs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TestFmu {
+    /// [`crate::FirstOrder`], `FirstOrder.fmu`.
+    FirstOrder,
+    /// [`crate::Gain`], `Gain.fmu`.
+    Gain,
+    /// [`crate::Faulty`], `Faulty.fmu`.
+    Faulty,
+    /// [`crate::Strings`], `Strings.fmu`.
+    Strings,
+    /// [`crate::Strings`] as an FMI 3.0 FMU ([`strings3_fmu`]), also `Strings.fmu`.
+    Strings3,
+    /// [`crate::PartnerController`], `PartnerController.fmu`.
+    PartnerController,
+    /// `Gain` packed as `file` with `capability="false"` in its description: an FMU that
+    /// declares less than it can, for the master's capability checks.
+    GainDenying {
+        /// The `.fmu` file name.
+        file: &'static str,
+        /// A CoSimulation attribute that the generated description sets to `true`.
+        capability: &'static str,
+    },
+}
+
+impl TestFmu {
+    /// Builds the model's cdylib and packs it into `dir`.
+    pub fn pack(self, dir: &Path) -> PathBuf {
+        match self {
+            TestFmu::FirstOrder => first_order_fmu(dir),
+            TestFmu::Gain => gain_fmu(dir),
+            TestFmu::Faulty => faulty_fmu(dir),
+            TestFmu::Strings => strings_fmu(dir),
+            TestFmu::Strings3 => strings3_fmu(dir),
+            TestFmu::PartnerController => partner_controller_fmu(dir),
+            TestFmu::GainDenying { file, capability } => {
+                let gain = build_cdylib("legsim-test-fmu-gain", "legsim_test_fmu_gain");
+                let xml = fmi2::description::model_description_xml::<crate::Gain>();
+                let (on, off) = (
+                    format!("{capability}=\"true\""),
+                    format!("{capability}=\"false\""),
+                );
+                assert!(xml.contains(&on), "{on} not in Gain's description");
+                let out = dir.join(file);
+                pack_fmu_with_description(&gain, "Gain", &xml.replace(&on, &off), &out);
+                out
+            }
+        }
+    }
+}
+
+/// The `.fmu` files of `models`, in their order, built and packed once per process and set of
+/// models (the builds take most of a test binary's time).
+pub fn fmus<const N: usize>(models: [TestFmu; N]) -> &'static [PathBuf; N] {
+    packed(&models).try_into().expect("one file per model")
+}
+
+type Packed = Vec<(Vec<TestFmu>, &'static [PathBuf])>;
+
+static PACKED: Mutex<Packed> = Mutex::new(Vec::new());
+
+/// [`fmus`] for a slice. The files live in a directory of the process that is never removed,
+/// as they stay in use until the process ends.
+fn packed(models: &[TestFmu]) -> &'static [PathBuf] {
+    let mut packed = PACKED.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, files)) = packed.iter().find(|(set, _)| set == models) {
+        return files;
+    }
+    let dir = fresh_dir("test-fmus");
+    let files: Vec<PathBuf> = models.iter().map(|m| m.pack(&dir)).collect();
+    let files: &'static [PathBuf] = Vec::leak(files);
+    packed.push((models.to_vec(), files));
+    files
+}
+
+/// A new, empty directory under the system's temporary directory. Its name does not start
+/// with `legsim-`: tests look for the CLI's own temporary directories by that prefix.
+fn fresh_dir(kind: &str) -> PathBuf {
+    static COUNT: AtomicU64 = AtomicU64::new(0);
+    loop {
+        let n = COUNT.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!(
+            "legsim_test_models-{kind}-{}-{n}",
+            std::process::id()
+        ));
+        match fs::create_dir(&dir) {
+            Ok(()) => return dir,
+            // Left by an earlier process with the same id.
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => panic!("create {}: {e}", dir.display()),
+        }
+    }
+}
+
+/// An unpacked SSP directory, removed when dropped.
+#[derive(Debug)]
+pub struct SystemDir {
+    path: PathBuf,
+}
+
+impl SystemDir {
+    /// The directory, holding `SystemStructure.ssd` and `resources/`.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for SystemDir {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.path);
+    }
+}
+
+/// The SystemStructure.ssd of a test system named `s`: `body` (elements, connections,
+/// parameter bindings) inside ssd:System, then `experiment` (a DefaultExperiment or nothing).
+/// The ssc, ssv and osp prefixes are declared for the bodies and experiments that use them.
+pub fn ssd(body: &str, experiment: &str) -> String {
+    format!(
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
+    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="test">
+<ssd:System name="s">{body}</ssd:System>
+{experiment}
+</ssd:SystemStructureDescription>
+"#
+    )
+}
+
+/// `<ssd:DefaultExperiment startTime="0" stopTime="STOP"/>`.
+pub fn experiment(stop: f64) -> String {
+    format!(r#"<ssd:DefaultExperiment startTime="0" stopTime="{stop}"/>"#)
+}
+
+/// An unpacked SSP directory: [`ssd`]`(body, experiment)` as its SystemStructure.ssd and the
+/// `.fmu` files of `models` (see [`fmus`]) in `resources/`, where `body` refers to them.
+pub fn system_dir(models: &[TestFmu], body: &str, experiment: &str) -> SystemDir {
+    let dir = SystemDir {
+        path: fresh_dir("system"),
+    };
+    let resources = dir.path().join("resources");
+    fs::create_dir_all(&resources).unwrap();
+    for f in packed(models) {
+        fs::copy(f, resources.join(f.file_name().unwrap())).unwrap();
+    }
+    fs::write(
+        dir.path().join("SystemStructure.ssd"),
+        ssd(body, experiment),
+    )
+    .unwrap();
+    dir
 }

@@ -3,25 +3,12 @@
 //! failure and the error names instance, function, time and status.
 
 use std::fs;
-use std::path::PathBuf;
-use std::sync::OnceLock;
 
 use legsim_cosim::{RunOptions, run_to_file};
-use legsim_test_models::{fault, harness};
+use legsim_test_models::fault;
+use legsim_test_models::harness::{self, TestFmu};
 
-fn fmus() -> &'static (tempfile::TempDir, PathBuf, PathBuf) {
-    static FMUS: OnceLock<(tempfile::TempDir, PathBuf, PathBuf)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let ode = harness::first_order_fmu(dir.path());
-        let faulty = harness::faulty_fmu(dir.path());
-        (dir, ode, faulty)
-    })
-}
-
-const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="faults">
-<ssd:System name="s">
+const BODY: &str = r#"
 <ssd:Elements>
   <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
   <ssd:Component name="bad" source="resources/Faulty.fmu"/>
@@ -29,21 +16,14 @@ const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssd:Connections>
   <ssd:Connection startElement="ode" startConnector="x" endElement="bad" endConnector="u"/>
 </ssd:Connections>
-</ssd:System>
-<ssd:DefaultExperiment startTime="0" stopTime="5"/>
-</ssd:SystemStructureDescription>
 "#;
 
-fn system() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    let resources = dir.path().join("resources");
-    fs::create_dir_all(&resources).unwrap();
-    let (_, ode, faulty) = fmus();
-    for f in [ode, faulty] {
-        fs::copy(f, resources.join(f.file_name().unwrap())).unwrap();
-    }
-    fs::write(dir.path().join("SystemStructure.ssd"), SSD).unwrap();
-    dir
+fn system() -> harness::SystemDir {
+    harness::system_dir(
+        &[TestFmu::FirstOrder, TestFmu::Faulty],
+        BODY,
+        &harness::experiment(5.0),
+    )
 }
 
 /// Runs with the fault at `fail_time`, step `h`; returns the error and the CSV rows' times.

@@ -1,46 +1,13 @@
 //! The master on the test FMUs: Jacobi and Gauss-Seidel against their discrete solutions,
 //! parameters, recording, packing, and clean stops on FMU failures.
 
-use std::fs;
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::Path;
 
 use legsim_cosim::{Coupling, Package, RunOptions, run};
-use legsim_test_models::harness;
+use legsim_test_models::harness::{self, TestFmu};
 
-/// The three test FMUs, built and packed once per test binary.
-fn fmus() -> &'static (tempfile::TempDir, PathBuf, PathBuf, PathBuf) {
-    static FMUS: OnceLock<(tempfile::TempDir, PathBuf, PathBuf, PathBuf)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let ode = harness::first_order_fmu(dir.path());
-        let gain = harness::gain_fmu(dir.path());
-        let faulty = harness::faulty_fmu(dir.path());
-        (dir, ode, gain, faulty)
-    })
-}
-
-const HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
-    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
-    xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations" version="1.0" name="test">"#;
-
-/// An unpacked SSP directory with the given body of ssd:System and the FMUs under resources/.
-fn system_dir(system_body: &str, experiment: &str) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    let resources = dir.path().join("resources");
-    fs::create_dir_all(&resources).unwrap();
-    let (_, ode, gain, faulty) = fmus();
-    for f in [ode, gain, faulty] {
-        fs::copy(f, resources.join(f.file_name().unwrap())).unwrap();
-    }
-    let ssd = format!(
-        "{HEAD}\n<ssd:System name=\"s\">{system_body}</ssd:System>\n{experiment}\n</ssd:SystemStructureDescription>\n"
-    );
-    fs::write(dir.path().join("SystemStructure.ssd"), ssd).unwrap();
-    dir
-}
+/// The test FMUs in the resources/ of every system here.
+const FMUS: [TestFmu; 3] = [TestFmu::FirstOrder, TestFmu::Gain, TestFmu::Faulty];
 
 const LOOP: &str = r#"
 <ssd:Elements>
@@ -115,7 +82,7 @@ fn ode_step(x: f64, u: f64, h: f64, t: f64) -> f64 {
 
 #[test]
 fn gauss_seidel_matches_its_discrete_solution_and_the_analytic_one() {
-    let dir = system_dir(LOOP, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, LOOP, EXPERIMENT);
     let (result, table) = run_system(dir.path(), &loop_options(Coupling::GaussSeidel));
     let summary = result.unwrap();
     assert_eq!(summary.rows, 41);
@@ -144,7 +111,7 @@ fn gauss_seidel_matches_its_discrete_solution_and_the_analytic_one() {
 
 #[test]
 fn jacobi_matches_its_discrete_solution_with_the_one_step_delay() {
-    let dir = system_dir(LOOP, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, LOOP, EXPERIMENT);
     let (result, table) = run_system(dir.path(), &loop_options(Coupling::Jacobi));
     result.unwrap();
     let (g, b, h, tc) = (0.5, 1.0, 0.05, 0.5);
@@ -169,7 +136,7 @@ fn jacobi_matches_its_discrete_solution_with_the_one_step_delay() {
 
 #[test]
 fn gauss_seidel_and_jacobi_differ_only_by_the_coupling_delay() {
-    let dir = system_dir(LOOP, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, LOOP, EXPERIMENT);
     let (_, gs) = run_system(dir.path(), &loop_options(Coupling::GaussSeidel));
     let (_, j) = run_system(dir.path(), &loop_options(Coupling::Jacobi));
     let (a, b) = (gs.column("ode.x"), j.column("ode.x"));
@@ -180,7 +147,7 @@ fn gauss_seidel_and_jacobi_differ_only_by_the_coupling_delay() {
 
 #[test]
 fn record_selects_columns_and_stop_and_step_override_the_ssd() {
-    let dir = system_dir(LOOP, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, LOOP, EXPERIMENT);
     let options = RunOptions {
         record: Some(vec!["gain.y".into(), "ode.T".into()]),
         stop_time: Some(0.5),
@@ -196,7 +163,7 @@ fn record_selects_columns_and_stop_and_step_override_the_ssd() {
 
 #[test]
 fn unknown_parameters_and_columns_are_named_in_the_error() {
-    let dir = system_dir(LOOP, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, LOOP, EXPERIMENT);
     let package = Package::open(dir.path()).unwrap();
     let bad = RunOptions {
         params: vec!["gain.nope=1".into()],
@@ -244,7 +211,7 @@ const SETS: &str = r#"
 
 #[test]
 fn parameter_sets_select_by_name_and_system_parameters_fan_out() {
-    let dir = system_dir(SETS, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, SETS, EXPERIMENT);
     let resources = dir.path().join("resources");
     let gain = |g: f64| {
         legsim_cosim::parameters_for::<legsim_test_models::Gain>(&[("g".into(), g)]).unwrap()
@@ -299,7 +266,7 @@ fn parameter_sets_select_by_name_and_system_parameters_fan_out() {
         r#"<ssd:ParameterBinding source="resources/low.ssv"/>
       <ssd:ParameterBinding source="resources/high.ssv"/>"#,
     );
-    let dir = system_dir(&both, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, &both, EXPERIMENT);
     let resources = dir.path().join("resources");
     legsim_cosim::write_ssv(&resources, "low", &gain(1.5)).unwrap();
     legsim_cosim::write_ssv(&resources, "high", &gain(3.0)).unwrap();
@@ -334,7 +301,7 @@ const FAULTY: &str = r#"
 </ssd:Connections>"#;
 
 fn run_faulty(mode: i32) -> (String, Table) {
-    let dir = system_dir(FAULTY, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, FAULTY, EXPERIMENT);
     let options = RunOptions {
         params: vec![format!("bad.mode={mode}"), "bad.fail_time=0.5".into()],
         step: Some(0.1),
@@ -380,10 +347,10 @@ fn a_panic_inside_the_fmu_stops_the_master_cleanly() {
 
 #[test]
 fn a_packed_ssp_runs_like_the_directory() {
-    let dir = system_dir(LOOP, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, LOOP, EXPERIMENT);
     let out = tempfile::tempdir().unwrap();
     let ssp = out.path().join("loop.ssp");
-    let (_, ode, gain, _) = fmus();
+    let [ode, gain, _] = harness::fmus(FMUS);
     // The directory's resources/ holds the FMUs already; pass them explicitly too.
     legsim_cosim::pack(dir.path(), &[ode.clone(), gain.clone()], &ssp).unwrap();
     let (r1, a) = run_system(&ssp, &loop_options(Coupling::GaussSeidel));
@@ -404,7 +371,7 @@ fn an_algebraic_loop_is_rejected_for_gauss_seidel() {
   <ssd:Connection startElement="g1" startConnector="y" endElement="g2" endConnector="u"/>
   <ssd:Connection startElement="g2" startConnector="y" endElement="g1" endConnector="u"/>
 </ssd:Connections>"#;
-    let dir = system_dir(body, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, body, EXPERIMENT);
     let package = Package::open(dir.path()).unwrap();
     let gs = RunOptions {
         coupling: Coupling::GaussSeidel,

@@ -4,66 +4,33 @@
 //! treadmill run closer to a fine reference, and components that cannot roll back are refused.
 //! (tests/rollback_no_alloc.rs: the loop with rejections allocates nothing.)
 
-use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 use impedance_controller::Controller;
 use legsim_cosim::{Coupling, Package, Rollback, RunOptions, RunSummary, run};
-use legsim_test_models::{fault, harness};
+use legsim_test_models::fault;
+use legsim_test_models::harness::{self, TestFmu};
 use prosthesis_plant::Plant;
 
-/// The test FMUs, built and packed once per test binary: FirstOrder, Gain, Faulty, and two
-/// Gains whose descriptions deny FMU state or variable steps.
-struct Fmus {
-    _dir: tempfile::TempDir,
-    files: Vec<PathBuf>,
-}
-
-fn fmus() -> &'static Fmus {
-    static FMUS: OnceLock<Fmus> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let mut files = vec![
-            harness::first_order_fmu(dir.path()),
-            harness::gain_fmu(dir.path()),
-            harness::faulty_fmu(dir.path()),
-        ];
-        let gain = harness::build_cdylib("legsim-test-fmu-gain", "legsim_test_fmu_gain");
-        let xml = fmi2::description::model_description_xml::<legsim_test_models::Gain>();
-        for (file, flag) in [
-            ("NoState.fmu", "canGetAndSetFMUstate"),
-            ("FixedStep.fmu", "canHandleVariableCommunicationStepSize"),
-        ] {
-            let (on, off) = (format!("{flag}=\"true\""), format!("{flag}=\"false\""));
-            assert!(xml.contains(&on), "{on} not in Gain's description");
-            let out = dir.path().join(file);
-            harness::pack_fmu_with_description(&gain, "Gain", &xml.replace(&on, &off), &out);
-            files.push(out);
-        }
-        Fmus { _dir: dir, files }
-    })
-}
-
-const HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
-    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="test">"#;
+/// FirstOrder, Gain, Faulty, and two Gains whose descriptions deny FMU state or variable steps.
+const FMUS: [TestFmu; 5] = [
+    TestFmu::FirstOrder,
+    TestFmu::Gain,
+    TestFmu::Faulty,
+    TestFmu::GainDenying {
+        file: "NoState.fmu",
+        capability: "canGetAndSetFMUstate",
+    },
+    TestFmu::GainDenying {
+        file: "FixedStep.fmu",
+        capability: "canHandleVariableCommunicationStepSize",
+    },
+];
 
 /// An unpacked SSP directory with the given body of ssd:System, 0..2 s, the FMUs in resources/.
-fn system_dir(system_body: &str) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    let resources = dir.path().join("resources");
-    fs::create_dir_all(&resources).unwrap();
-    for f in &fmus().files {
-        fs::copy(f, resources.join(f.file_name().unwrap())).unwrap();
-    }
-    let ssd = format!(
-        "{HEAD}\n<ssd:System name=\"s\">{system_body}</ssd:System>\n\
-         <ssd:DefaultExperiment startTime=\"0\" stopTime=\"2\"/>\n</ssd:SystemStructureDescription>\n"
-    );
-    fs::write(dir.path().join("SystemStructure.ssd"), ssd).unwrap();
-    dir
+fn system_dir(system_body: &str) -> harness::SystemDir {
+    harness::system_dir(&FMUS, system_body, &harness::experiment(2.0))
 }
 
 /// A first-order loop (`ode` <-> `gain`) whose state also drives `bad`, the Faulty model, whose

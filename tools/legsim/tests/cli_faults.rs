@@ -5,42 +5,16 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-use legsim_test_models::{fault, harness};
+use legsim_test_models::fault;
+use legsim_test_models::harness::{self, TestFmu};
 
 const LEGSIM: &str = env!("CARGO_BIN_EXE_legsim");
 
-fn fmus() -> &'static (tempfile::TempDir, PathBuf, PathBuf, PathBuf) {
-    static FMUS: OnceLock<(tempfile::TempDir, PathBuf, PathBuf, PathBuf)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let ode = harness::first_order_fmu(dir.path());
-        let gain = harness::gain_fmu(dir.path());
-        let faulty = harness::faulty_fmu(dir.path());
-        (dir, ode, gain, faulty)
-    })
-}
-
-fn system(body: &str, stop: f64) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    let resources = dir.path().join("resources");
-    fs::create_dir_all(&resources).unwrap();
-    let (_, ode, gain, faulty) = fmus();
-    for f in [ode, gain, faulty] {
-        fs::copy(f, resources.join(f.file_name().unwrap())).unwrap();
-    }
-    let ssd = format!(
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="cli">
-<ssd:System name="s">{body}</ssd:System>
-<ssd:DefaultExperiment startTime="0" stopTime="{stop}"/>
-</ssd:SystemStructureDescription>
-"#
-    );
-    fs::write(dir.path().join("SystemStructure.ssd"), ssd).unwrap();
-    dir
+fn system(body: &str, stop: f64) -> harness::SystemDir {
+    let fmus = [TestFmu::FirstOrder, TestFmu::Gain, TestFmu::Faulty];
+    harness::system_dir(&fmus, body, &harness::experiment(stop))
 }
 
 const FAULTY: &str = r#"<ssd:Elements>

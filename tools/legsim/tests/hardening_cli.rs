@@ -11,10 +11,10 @@ use std::fs;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-use legsim_test_models::{fault, harness};
+use legsim_test_models::fault;
+use legsim_test_models::harness::{self, TestFmu};
 
 fn legsim_bin() -> PathBuf {
     std::env::var_os("LEGSIM")
@@ -83,43 +83,12 @@ fn assert_fails_with(o: &Output, needles: &[&str]) {
     }
 }
 
-fn fmus() -> &'static (tempfile::TempDir, PathBuf, PathBuf, PathBuf) {
-    static FMUS: OnceLock<(tempfile::TempDir, PathBuf, PathBuf, PathBuf)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let ode = harness::first_order_fmu(dir.path());
-        let gain = harness::gain_fmu(dir.path());
-        let faulty = harness::faulty_fmu(dir.path());
-        (dir, ode, gain, faulty)
-    })
-}
+/// The test FMUs in the resources/ of every system here.
+const FMUS: [TestFmu; 3] = [TestFmu::FirstOrder, TestFmu::Gain, TestFmu::Faulty];
 
 /// An unpacked SSP directory with the test FMUs in resources/ and `elements` as its system.
-fn system(elements: &str, experiment: &str) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    let resources = dir.path().join("resources");
-    fs::create_dir_all(&resources).unwrap();
-    let (_, ode, gain, faulty) = fmus();
-    for f in [ode, gain, faulty] {
-        fs::copy(f, resources.join(f.file_name().unwrap())).unwrap();
-    }
-    fs::write(
-        dir.path().join("SystemStructure.ssd"),
-        ssd(elements, experiment),
-    )
-    .unwrap();
-    dir
-}
-
-fn ssd(elements: &str, experiment: &str) -> String {
-    format!(
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="h">
-<ssd:System name="s">{elements}</ssd:System>
-{experiment}
-</ssd:SystemStructureDescription>
-"#
-    )
+fn system(elements: &str, experiment: &str) -> harness::SystemDir {
+    harness::system_dir(&FMUS, elements, experiment)
 }
 
 const EXPERIMENT: &str = r#"<ssd:DefaultExperiment startTime="0" stopTime="1"/>"#;
@@ -725,7 +694,7 @@ type Edit<'a> = &'a dyn Fn(&mut Vec<u8>);
 /// FirstOrder.fmu with its binary rewritten by `edit`.
 fn with_binary(edit: impl Fn(&mut Vec<u8>), out: &Path) {
     use std::io::Write;
-    let (_, ode, _, _) = fmus();
+    let [ode, _, _] = harness::fmus(FMUS);
     let mut zip = zip::ZipArchive::new(fs::File::open(ode).unwrap()).unwrap();
     let mut w = zip::ZipWriter::new(fs::File::create(out).unwrap());
     let options = zip::write::SimpleFileOptions::default();
