@@ -82,7 +82,7 @@ fn the_registry_check_refuses_what_the_policy_forbids() {
     use impedance_controller::Controller;
     let current = guid::<Controller>();
     let newest = Released {
-        version: "0.2.0",
+        version: Controller::info().version,
         guid: Box::leak(current.clone().into_boxed_str()),
     };
     let old = Released {
@@ -93,7 +93,7 @@ fn the_registry_check_refuses_what_the_policy_forbids() {
     let changed = check_releases::<Controller>(&[old]).unwrap_err();
     assert!(changed.contains("append"), "{changed}");
     let same_guid = Released {
-        version: "0.3.0",
+        version: "99.0.0",
         ..newest
     };
     let err = check_releases::<Controller>(&[old, newest, same_guid]).unwrap_err();
