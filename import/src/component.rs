@@ -138,6 +138,8 @@ macro_rules! delegate {
     ($(fn $name:ident(&mut self $(, $arg:ident: $t:ty)*) -> $ret:ty;)*) => {
         $(
             #[doc = concat!("`", stringify!($name), "` of the instance's FMI version.")]
+            // Across the crate boundary (the master's loop calls these every step).
+            #[inline]
             pub fn $name(&mut self $(, $arg: $t)*) -> $ret {
                 match self {
                     Instance::Fmi2(i) => i.$name($($arg),*),

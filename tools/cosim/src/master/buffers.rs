@@ -69,6 +69,10 @@ impl Buffers {
     }
 
     /// The value in `slot` as a CSV cell (a Boolean as 0 or 1).
+    // The loop's hot calls (here, in stages.rs and recording.rs) are marked inline: split
+    // over modules they were no longer inlined into the coupling (4 % more instructions per
+    // step of the trivial loop under callgrind).
+    #[inline]
     pub(super) fn value(&self, slot: Slot) -> Cell<'_> {
         Cell::Number(match slot.kind {
             Kind::Real => self.real[slot.index],
@@ -79,6 +83,7 @@ impl Buffers {
     }
 
     /// Gets every value from `instance`: one call per type group that has any.
+    #[inline]
     pub(super) fn read(&mut self, instance: &mut Instance) -> Result<(), CallError> {
         if !self.real_vrs.is_empty() {
             instance.get_real(&self.real_vrs, &mut self.real)?;
@@ -96,6 +101,7 @@ impl Buffers {
     }
 
     /// Sets every value in `instance`: one call per type group that has any.
+    #[inline]
     pub(super) fn write(&self, instance: &mut Instance) -> Result<(), CallError> {
         if !self.real_vrs.is_empty() {
             instance.set_real(&self.real_vrs, &self.real)?;

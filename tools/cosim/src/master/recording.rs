@@ -140,6 +140,7 @@ fn record_target<'c>(members: &[Member], column: &'c str) -> Result<(usize, &'c 
 
 impl Recording {
     /// Gets the recorded values that no stage read holds.
+    #[inline]
     pub(super) fn read(&mut self, instances: &mut [Instance]) -> Result<(), CallError> {
         for (buffers, instance) in self.buffers.iter_mut().zip(instances.iter_mut()) {
             buffers.read(instance)?;
@@ -148,6 +149,7 @@ impl Recording {
     }
 
     /// The row's cells in column order.
+    #[inline]
     pub(super) fn values<'a>(&'a self, stages: &'a [Stage]) -> impl Iterator<Item = Cell<'a>> + 'a {
         self.sources.iter().map(move |&source| match source {
             Source::Own(m, slot) => self.buffers[m].value(slot),

@@ -39,6 +39,7 @@ impl Stage {
     }
 
     /// Gets the sources, copies, sets the targets: all reads come before the first set.
+    #[inline]
     fn execute(&mut self, instances: &mut [Instance]) -> Result<(), CallError> {
         for (buffers, instance) in self.reads.iter_mut().zip(instances.iter_mut()) {
             buffers.read(instance)?;
@@ -224,6 +225,7 @@ pub(super) fn build_stages(
 }
 
 /// Runs every coupling stage, in order.
+#[inline]
 pub(super) fn couple(stages: &mut [Stage], instances: &mut [Instance]) -> Result<(), CallError> {
     for stage in stages {
         stage.execute(instances)?;
