@@ -67,7 +67,7 @@ pub enum Initial {
 /// model.
 pub type Setter<M> = fn(&mut M, f64) -> Result<(), String>;
 /// Getter: reads the current value (outputs are up to date: the layer calls
-/// [`Model::calculate_values`] first when inputs changed).
+/// [`crate::Model::calculate_values`] first when inputs changed).
 pub type Getter<M> = fn(&M) -> f64;
 
 /// Getter of a String variable: the current text (the layer copies it into a NUL-terminated
