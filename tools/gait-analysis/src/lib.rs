@@ -51,6 +51,10 @@ pub mod col {
 /// Points per resampled cycle: one per percent, 0 % and 100 % both included.
 pub const POINTS: usize = 101;
 
+/// End of stance (toe-off) in % of the gait cycle, as in the paper: the windows of the demo's
+/// summary and of the sweep's metrics split stance from swing here.
+pub const STANCE_END: usize = 63;
+
 /// A fall of the phase larger than this between two samples is a wrap (a new stride).
 const WRAP_DROP: f64 = 0.5;
 /// A stride counts as complete only if its phase starts near 0 and ends near 1.
@@ -284,6 +288,13 @@ impl Table {
         Ok(Table { names, columns })
     }
 
+    /// Reads the result CSV file at `path` ([`Table::from_csv`]); errors name the file.
+    pub fn read_csv(path: &std::path::Path) -> Result<Table> {
+        let file =
+            std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+        Table::from_csv(file).with_context(|| format!("cannot read {}", path.display()))
+    }
+
     /// Reads a result CSV (a header, then numeric rows; `true`/`false` count as 1/0).
     pub fn from_csv(reader: impl std::io::Read) -> Result<Table> {
         let mut csv = csv::ReaderBuilder::new()
@@ -319,6 +330,7 @@ impl Table {
         Ok(Table { names, columns })
     }
 
+    /// The column names in file order, `time` first in a result CSV.
     pub fn names(&self) -> &[String] {
         &self.names
     }
@@ -424,6 +436,29 @@ mod tests {
         assert_eq!(table.column("c.d"), Some(&[1.0, 0.0][..]));
         assert!(Table::from_csv("time\nabc\n".as_bytes()).is_err());
         assert!(Table::from_csv("time,x\n0\n".as_bytes()).is_err());
+    }
+
+    #[test]
+    fn reads_columns_by_name() {
+        let text = "time,plant.ankle_angle\n0,0.1\n0.001,0.2\n";
+        let table = Table::from_csv(text.as_bytes()).unwrap();
+        assert_eq!(table.rows(), 2);
+        assert_eq!(table.column("plant.ankle_angle"), Some(&[0.1, 0.2][..]));
+        assert!(table.require("plant.heel_force").is_err());
+    }
+
+    #[test]
+    fn rejects_non_numbers() {
+        assert!(Table::from_csv("time\nabc\n".as_bytes()).is_err());
+    }
+
+    #[test]
+    fn a_file_that_cannot_be_read_is_named() {
+        let e = Table::read_csv(std::path::Path::new("/nonexistent/results.csv")).unwrap_err();
+        assert!(
+            format!("{e:#}").contains("cannot open /nonexistent/results.csv"),
+            "{e:#}"
+        );
     }
 
     #[test]

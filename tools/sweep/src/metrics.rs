@@ -7,7 +7,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use anyhow::{Context, Result, bail};
-use legsim_gait::{Columns, GaitCycle, col};
+use legsim_gait::{Columns, GaitCycle, STANCE_END, col};
 
 pub use legsim_gait::Table;
 
@@ -26,9 +26,6 @@ pub const RECORDED: [&str; 5] = [
     ANKLE_POWER,
     FOOT_CLEARANCE,
 ];
-
-/// End of stance (toe-off) in % of the gait cycle.
-pub const STANCE_END: usize = 63;
 
 /// One column of `runs.csv` computed from a run's results.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
