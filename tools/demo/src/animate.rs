@@ -11,6 +11,7 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
+use legsim_gait::{Columns as _, Table};
 use legsim_sweep::png::Area;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -20,7 +21,6 @@ use prosthesis_plant::dynamics::ChainGeometry;
 use prosthesis_plant::pose::{Configuration, Pose};
 
 use super::plot::{colour, font_path, register_font_file};
-use super::table::Table;
 use super::{BODY_HEIGHT, BODY_MASS, results_path};
 
 /// The family plot.rs registers the demo's font under.
@@ -74,6 +74,7 @@ pub struct Sample {
     pub time: f64,
     /// `plant.gait_phase` (0..1).
     pub phase: f64,
+    /// The segment positions of the plant's kinematics at this instant.
     pub pose: Pose,
     /// `plant.applied_torque` (N.m, + plantarflexor on the foot).
     pub torque: f64,
@@ -84,6 +85,7 @@ pub struct Sample {
 /// The last complete stride of one set's results.
 #[derive(Debug, Clone)]
 pub struct Stride {
+    /// The set (or run) the stride belongs to.
     pub set: String,
     /// Every row of the stride, from its heel strike to the row before the next one.
     pub samples: Vec<Sample>,
@@ -103,8 +105,13 @@ struct View {
 
 /// Writes `stride_<set>.gif` for every set in `sets` and `stride_phases.png` into `out`. A
 /// results file without the plant's pose columns (an older or foreign CSV with `--from-csv`)
-/// skips the figures with a warning: they are extras of the demo, not its results.
-pub fn write_stride_figures(out: &Path, sets: &[String], params: &[String]) -> Result<()> {
+/// skips the figures with a warning (and returns `None`): they are extras of the demo, not its
+/// results. Returns the files written.
+pub fn write_stride_figures(
+    out: &Path,
+    sets: &[String],
+    params: &[String],
+) -> Result<Option<Vec<PathBuf>>> {
     let plant = configured_plant(params)?;
     let chain = plant.physics().chain();
     let mut strides = Vec::with_capacity(sets.len());
@@ -114,17 +121,14 @@ pub fn write_stride_figures(out: &Path, sets: &[String], params: &[String]) -> R
             Ok(stride) => strides.push(stride),
             Err(e) if is_missing_column(&e) => {
                 eprintln!("legsim demo: warning: no stride animations: {e:#}");
-                return Ok(());
+                return Ok(None);
             }
             Err(e) => return Err(e),
         }
     }
     let belt_speed =
         crate::plant_params::value_of(&plant, "belt_speed").unwrap_or(super::BELT_SPEED);
-    let written = draw_stride_figures(out, &strides, belt_speed)?;
-    let names: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
-    println!("wrote {}", names.join(", "));
-    Ok(())
+    draw_stride_figures(out, &strides, belt_speed).map(Some)
 }
 
 /// Draws the GIFs and the phase grid of `strides`; returns the files written.
@@ -164,7 +168,7 @@ fn is_missing_column(e: &anyhow::Error) -> bool {
 }
 
 /// The demo's plant: its protocol's subject, then every user `--param plant.NAME=VALUE` that
-/// is a plant parameter (crate::plant_params).
+/// is a plant parameter ([`crate::plant_params`]).
 pub fn configured_plant(params: &[String]) -> Result<Plant> {
     let mut all = vec![
         format!("plant.body_mass={BODY_MASS}"),
@@ -182,7 +186,7 @@ pub fn load_last_stride(path: &Path, set: &str, chain: &ChainGeometry) -> Result
 
 fn column<'a>(table: &'a Table, name: &str) -> Result<&'a [f64]> {
     table
-        .get(name)
+        .column(name)
         .ok_or_else(|| MissingColumn(name.to_owned()).into())
 }
 
@@ -196,7 +200,7 @@ pub fn stride_of(table: &Table, set: &str, chain: &ChainGeometry) -> Result<Stri
         .iter()
         .map(|name| column(table, name))
         .collect::<Result<Vec<_>>>()?;
-    let grf_y = table.get(GRF_Y);
+    let grf_y = table.column(GRF_Y);
     let Some(last) = legsim_gait::complete_strides(phase).pop() else {
         bail!("no complete stride (no wrap of {PHASE} from ~1 back to ~0)");
     };

@@ -10,15 +10,17 @@
 
 use std::collections::BTreeMap;
 
-use super::analysis::{GaitCycle, POINTS, col};
+use legsim_gait::{Columns as _, GaitCycle, POINTS, Table, col};
+
 use super::findings::{Draft, Finding, JUMP_THRESHOLD, Number, Summaries};
-use super::table::Table;
 
 /// A tuned set run with one controller parameter changed.
 pub struct Variant {
     /// Results file `results_<name>.csv`, key in `summary.json`.
     pub name: &'static str,
+    /// The tuned set the variant starts from.
     pub set: &'static str,
+    /// The controller parameter it changes, `INSTANCE.NAME=VALUE`.
     pub param: &'static str,
 }
 
@@ -27,6 +29,7 @@ pub struct Variant {
 /// change inside the jump index's 3 % window, so the index would hardly move although the
 /// largest 1 ms change shrinks ~30-fold (fmu-controller/tests/eq_blend.rs).
 pub const EQ_BLEND_WIDTH: f64 = 0.12;
+/// The `--param` of the blended variants ([`EQ_BLEND_WIDTH`]).
 pub const EQ_BLEND: &str = "controller.eq_blend=0.12";
 /// Half-width (in % of the cycle) around a switch that the blend may change freely: the blend
 /// (±6 %), the jump index's window (±1.5 %) and one percent of phase slack.
@@ -39,6 +42,7 @@ const SHRINK: f64 = 2.0;
 /// RMS phase error (fraction of a stride) within which the state-based phase tracks the gait.
 pub const PHASE_TOLERANCE: f64 = 0.03;
 
+/// The variant runs of the demo, in the order of `summary.json`.
 pub const VARIANTS: [Variant; 3] = [
     Variant {
         name: "A_eq_blend",
@@ -65,8 +69,8 @@ pub fn variants_of(sets: &[String]) -> impl Iterator<Item = &'static Variant> + 
 /// RMS of `controller.phase - plant.gait_phase` (wrapped to ±1/2) over the last
 /// `average_last` complete strides; `None` without the columns or a complete stride.
 pub fn phase_rms(table: &Table, average_last: usize) -> Option<f64> {
-    let truth = table.get(col::GAIT_PHASE)?;
-    let estimate = table.get(col::CONTROLLER_PHASE)?;
+    let truth = table.column(col::GAIT_PHASE)?;
+    let estimate = table.column(col::CONTROLLER_PHASE)?;
     let strides = legsim_gait::complete_strides(truth);
     let used = &strides[strides.len().saturating_sub(average_last)..];
     let (first, last) = (used.first()?, used.last()?);

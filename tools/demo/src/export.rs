@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use super::analysis::{Curve, GaitCycle, POINTS, col};
+use legsim_gait::{Curve, GaitCycle, POINTS, col};
 
 /// The recorded variables of a cycle that have a curve, under their results-CSV names.
 fn channels(cycle: &GaitCycle) -> Vec<(&'static str, &Curve)> {
@@ -54,9 +54,9 @@ pub fn write_gait_cycle_csv(path: &Path, cycles: &BTreeMap<String, GaitCycle>) -
 
 #[cfg(test)]
 mod tests {
-    use super::super::analysis::{analyse, tests::synthetic_table};
-    use super::super::table::Table;
     use super::*;
+    use crate::test_support::synthetic_table;
+    use legsim_gait::{Columns as _, Table, analyse};
 
     #[test]
     fn writes_mean_and_sd_per_set_and_variable() {
@@ -69,10 +69,10 @@ mod tests {
         let path = dir.path().join("gait_cycle.csv");
         write_gait_cycle_csv(&path, &cycles).unwrap();
         let table = Table::read_csv(&path).unwrap();
-        assert_eq!(table.len(), POINTS);
-        let angle = table.get("A.plant.ankle_angle.mean").unwrap();
+        assert_eq!(table.rows(), POINTS);
+        let angle = table.column("A.plant.ankle_angle.mean").unwrap();
         assert_eq!(angle, &cycles["A"].angle.mean[..]);
-        assert!(table.get("A.controller.phase.sd").is_some());
-        assert!(table.get("A.plant.heel_force.mean").is_none());
+        assert!(table.column("A.controller.phase.sd").is_some());
+        assert!(table.column("A.plant.heel_force.mean").is_none());
     }
 }

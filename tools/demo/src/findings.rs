@@ -17,31 +17,42 @@ pub const JUMP_THRESHOLD: f64 = 2.0;
 /// about 2 % of the stance peak torque of the tuned sets.
 pub const EARLY_SWING_MIN_NM: f64 = 0.5;
 
+/// Per-run summaries by run name, in name order.
 pub type Summaries = BTreeMap<String, SetSummary>;
 
-/// Findings from this id on test features beyond the paper (`demo/beyond.rs`), not the
+/// Findings from this id on test features beyond the paper ([`crate::beyond`]), not the
 /// paper's results: their verdict reads "shown" or "NOT shown".
 pub const FIRST_BEYOND: usize = 8;
 
+/// One finding: what the paper says, the criterion tested, the verdict and its numbers.
 #[derive(Debug, Clone, Serialize)]
 pub struct Finding {
+    /// Number of the finding (1-7 the paper's, from [`FIRST_BEYOND`] beyond it).
     pub id: usize,
     /// `paper` (a reported finding) or `beyond_paper` (a feature of this project).
     pub kind: &'static str,
+    /// One line that names the finding in the table.
     pub title: &'static str,
     /// The paper's statement (data/paper_parameter_sets.json `reported_findings`).
     pub paper: &'static str,
+    /// What the summaries must show for the finding to be reproduced.
     pub criterion: String,
+    /// Whether they do.
     pub verdict: Verdict,
+    /// The quantities that decided the verdict, per set.
     pub numbers: Vec<Number>,
+    /// What else the numbers say (e.g. which part of the criterion failed).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
 }
 
+/// The outcome of a finding's criterion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
+    /// The criterion holds.
     Reproduced,
+    /// The criterion fails.
     NotReproduced,
     /// A set the finding compares was not simulated.
     NotEvaluated,
@@ -56,6 +67,7 @@ impl Verdict {
         }
     }
 
+    /// The label of a paper finding in the table.
     pub fn label(self) -> &'static str {
         match self {
             Self::Reproduced => "reproduced",
@@ -77,11 +89,15 @@ impl Verdict {
 /// One quantity that decides a finding, per set.
 #[derive(Debug, Clone, Serialize)]
 pub struct Number {
+    /// What is measured, with its window.
     pub quantity: String,
+    /// Its unit (`1` for a plain number).
     pub unit: &'static str,
+    /// The value per set.
     pub values: BTreeMap<String, f64>,
 }
 
+/// Tests the paper's seven findings on the per-set summaries of `sets`.
 pub fn evaluate(sets: &Summaries) -> Vec<Finding> {
     vec![
         loading_plantarflexion(sets),
@@ -133,14 +149,20 @@ fn deg(rad: f64) -> f64 {
 
 const ALL: [&str; 4] = ["A", "B", "C", "D"];
 
+/// A finding before its verdict: its number, title, the paper's statement and the criterion.
 pub struct Draft {
+    /// Number of the finding.
     pub id: usize,
+    /// One line that names it.
     pub title: &'static str,
+    /// The paper's statement.
     pub paper: &'static str,
+    /// What the summaries must show.
     pub criterion: String,
 }
 
 impl Draft {
+    /// The finding with its verdict (`None`: a set it compares was not run), numbers and note.
     pub fn decide(
         self,
         verdict: Option<bool>,
@@ -392,9 +414,9 @@ fn format_number(n: &Number) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::super::analysis::{Curve, GaitCycle, POINTS};
-    use super::super::summary::summarise;
     use super::*;
+    use crate::summary::summarise;
+    use legsim_gait::{Curve, GaitCycle, POINTS};
 
     /// A summary built from simple curves: angle `angle(p)`, torque `torque(p)` (p in %).
     fn summary(set: &str, angle: impl Fn(f64) -> f64, torque: impl Fn(f64) -> f64) -> SetSummary {

@@ -1,17 +1,16 @@
 //! OpenSim files of a run: the plant as a model (`.osim`), its motion (`_motion.mot`) and its
 //! ground reaction as external loads on the foot (`_grf.mot` with `_grf.xml`), written from a
-//! results CSV by `legsim run --opensim DIR` and `legsim demo` (prosthesis_plant::opensim has
-//! the model, its coordinates and the loads).
+//! results CSV by `legsim run --opensim DIR` and the demo (prosthesis_plant::opensim has the
+//! model, its coordinates and the loads).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use legsim_estimate::storage::Storage;
+use legsim_gait::{Columns as _, Table};
 use prosthesis_plant::opensim as osim;
 use prosthesis_plant::pose::Configuration;
 use prosthesis_plant::system::Physics;
-
-use crate::demo::table::Table;
 
 /// The plant outputs the export reads from the results.
 const COLUMNS: [&str; 9] = [
@@ -29,9 +28,13 @@ const COLUMNS: [&str; 9] = [
 /// The files one export wrote.
 #[derive(Debug, Clone)]
 pub struct Written {
+    /// The model, `STEM.osim`.
     pub model: PathBuf,
+    /// The coordinates over time, `STEM_motion.mot`.
     pub motion: PathBuf,
+    /// The ground reaction over time, `STEM_grf.mot`.
     pub loads: PathBuf,
+    /// The external loads that apply it to the foot, `STEM_grf.xml`.
     pub loads_description: PathBuf,
 }
 

@@ -9,7 +9,7 @@ use legsim_sweep::png::Area;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
-use super::analysis::{Curve, GaitCycle, POINTS};
+use legsim_gait::{Curve, GaitCycle, POINTS};
 
 /// Where Debian's fonts-dejavu-core puts its sans face; `LEGSIM_FONT` overrides it.
 pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
@@ -20,7 +20,9 @@ const MARKERS: [f64; 3] = [13.0, 40.0, 63.0];
 
 /// One set's curves as the figure draws them.
 pub struct Series<'a> {
+    /// The set's name, in the legend.
     pub set: &'a str,
+    /// Its analysed gait cycle.
     pub cycle: &'a GaitCycle,
 }
 
@@ -52,6 +54,7 @@ const PANELS: [Panel; 3] = [
     },
 ];
 
+/// The font the figures use: `LEGSIM_FONT` if set, else [`DEFAULT_FONT`].
 pub fn font_path() -> PathBuf {
     std::env::var_os("LEGSIM_FONT").map_or_else(|| PathBuf::from(DEFAULT_FONT), PathBuf::from)
 }
@@ -84,6 +87,7 @@ pub fn read_font(path: &Path) -> Result<Vec<u8>> {
     })
 }
 
+/// The colour of the `index`-th set, the same in every figure.
 pub fn colour(index: usize) -> RGBColor {
     const PALETTE: [RGBColor; 6] = [
         RGBColor(31, 119, 180),
@@ -219,8 +223,9 @@ fn y_range(panel: &Panel, series: &[Series]) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::analysis::{analyse, tests::synthetic_table};
     use super::*;
+    use crate::test_support::synthetic_table;
+    use legsim_gait::analyse;
 
     #[test]
     fn writes_a_png() {

@@ -8,11 +8,11 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
+use legsim_gait::Table;
 use legsim_gait::normative::{SpeedGroup, nondimensional_speed};
 use legsim_gait::report::{PlantReport, Subject};
 use serde::Serialize;
 
-use super::table::Table;
 use super::{BELT_SPEED, BODY_HEIGHT, BODY_MASS};
 
 /// The Schwartz et al. (2008) speed group the demo is compared with: the group whose stride
@@ -166,8 +166,9 @@ pub fn table<'a>(
 
 #[cfg(test)]
 mod tests {
-    use super::super::analysis::tests::synthetic_table;
     use super::*;
+    use crate::test_support::synthetic_table;
+    use legsim_gait::Columns as _;
 
     #[test]
     fn the_demo_speed_is_very_slow_walking() {
@@ -209,9 +210,9 @@ mod tests {
 
     #[test]
     fn recorded_stops_and_drive_are_reported() {
-        use super::super::analysis::col;
+        use legsim_gait::col;
         let base = synthetic_table(6, 0.0);
-        let phase = base.get(col::GAIT_PHASE).unwrap().to_vec();
+        let phase = base.column(col::GAIT_PHASE).unwrap().to_vec();
         let mut columns = legsim_gait::synthetic::columns(6, 0.0);
         let flag = |on: fn(f64) -> bool, v: f64| -> Vec<f64> {
             phase.iter().map(|&s| if on(s) { v } else { 0.0 }).collect()

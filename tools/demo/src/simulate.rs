@@ -1,56 +1,39 @@
-//! The simulate half of `legsim demo`: package the FMUs, pack them with the treadmill system
-//! into one SSP, then run it once per tuned parameter set into `results_<set>.csv`.
+//! The simulate half of the demo: the packed treadmill system run once per tuned parameter set
+//! (and per variant beyond the paper) into `results_<run>.csv`, under the paper's protocol.
 //!
-//! The source tree's system (examples/treadmill) ships without the parameter-set files; they
-//! are generated from the paper's tables (the controller crate's `paper_sets`) as the package
-//! is packed, exactly as `legsim fmu` does.
+//! The package must hold the `<set>_tuned` parameter sets; `legsim demo` packs them from the
+//! paper's tables (the controller crate's `paper_sets`), exactly as `legsim fmu` does.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use legsim_cosim::{Coupling, RunOptions};
 
 use super::beyond::variants_of;
-use super::{Args, BELT_SPEED, BODY_HEIGHT, BODY_MASS, STEP, STRIDE_PERIOD, results_path};
+use super::{BELT_SPEED, BODY_HEIGHT, BODY_MASS, DemoOptions, STEP, STRIDE_PERIOD, results_path};
 
 /// Extra simulated time past the last stride, so that its closing heel strike (the wrap of
 /// `plant.gait_phase` that completes the stride) is recorded even with rounding of the phase.
 const CLOSING_MARGIN: f64 = 0.05 * STRIDE_PERIOD;
 
-/// The treadmill system of the source tree (`SystemStructure.ssd`, `resources/<set>_tuned.ssv`).
-pub fn default_system_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/treadmill")
-}
-
-pub fn run_sets(args: &Args) -> Result<()> {
-    let system_dir = args.system.clone().unwrap_or_else(default_system_dir);
-    if !system_dir.join("SystemStructure.ssd").is_file() {
-        bail!(
-            "no treadmill system at {} (SystemStructure.ssd); pass --system DIR or use \
-             --from-csv to analyse existing results",
-            system_dir.display()
-        );
-    }
-    let fmus = crate::package::package_all(&args.out.join("fmus"), !args.no_build)
-        .context("packaging the FMUs for the demo")?;
-    let ssp = args.out.join("treadmill.ssp");
-    crate::package::pack_with_paper_sets(&system_dir, &fmus, &ssp)?;
+/// Runs every set of `options` (then its variants, unless `paper_only`) from the package
+/// `ssp` into `options.out`.
+pub fn run_sets(ssp: &Path, options: &DemoOptions) -> Result<()> {
     // The runs are independent co-simulations (each its own FMU instances), run on a thread
     // each; the first failing run in the order given is reported.
-    let mut runs: Vec<(&str, &str, Option<&str>)> = args
-        .set
+    let mut runs: Vec<(&str, &str, Option<&str>)> = options
+        .sets
         .iter()
         .map(|s| (s.as_str(), s.as_str(), None))
         .collect();
-    if !args.paper_only {
-        runs.extend(variants_of(&args.set).map(|v| (v.name, v.set, Some(v.param))));
+    if !options.paper_only {
+        runs.extend(variants_of(&options.sets).map(|v| (v.name, v.set, Some(v.param))));
     }
     std::thread::scope(|scope| {
         let runs: Vec<_> = runs
             .iter()
             .map(|&(name, set, param)| {
-                let ssp = &ssp;
-                scope.spawn(move || simulate_set(ssp, name, set, param, args))
+                scope.spawn(move || simulate_set(ssp, name, set, param, options))
             })
             .collect();
         runs.into_iter()
@@ -64,7 +47,7 @@ pub fn run_sets(args: &Args) -> Result<()> {
 }
 
 /// The protocol is passed explicitly so that the demo is the paper's experiment whatever the
-/// SSD's own defaults are; `extra` is a variant's `INSTANCE.NAME=VALUE` (demo/beyond.rs).
+/// SSD's own defaults are; `extra` is a variant's `INSTANCE.NAME=VALUE` ([`crate::beyond`]).
 fn run_options(set: &str, strides: usize, extra: Option<&str>, user: &[String]) -> RunOptions {
     let mut params = vec![
         format!("controller.stride_period={STRIDE_PERIOD}"),
@@ -98,18 +81,24 @@ pub fn parameter_set_name(set: &str) -> String {
 }
 
 /// One run `name` of the tuned set `set` (plus a variant's parameter) into its results CSV.
-fn simulate_set(ssp: &Path, name: &str, set: &str, extra: Option<&str>, args: &Args) -> Result<()> {
-    let (strides, out) = (args.strides, &args.out);
+fn simulate_set(
+    ssp: &Path,
+    name: &str,
+    set: &str,
+    extra: Option<&str>,
+    options: &DemoOptions,
+) -> Result<()> {
+    let (strides, out) = (options.strides, &options.out);
     let csv = results_path(out, name);
     let with = extra.map_or_else(String::new, |p| format!(" with {p}"));
     eprintln!(
         "legsim demo: {name}: set {set}{with}, {strides} strides -> {}",
         csv.display()
     );
-    let options = run_options(set, strides, extra, &args.params);
+    let run = run_options(set, strides, extra, &options.params);
     // Through a temporary file: a failed run leaves an earlier results CSV as it was (the
     // error says where the rows so far are).
-    let summary = legsim_cosim::run_to_file(ssp, &options, &csv)
+    let summary = legsim_cosim::run_to_file(ssp, &run, &csv)
         .with_context(|| format!("co-simulation of {name}"))?;
     eprintln!(
         "legsim demo: {name}: {} rows, t = {} .. {} s",

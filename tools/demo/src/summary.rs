@@ -3,12 +3,11 @@
 
 use serde::Serialize;
 
-use super::analysis::{Curve, GaitCycle, POINTS};
+use legsim_gait::{Curve, GaitCycle, POINTS, STANCE_END};
 
-/// End of stance (toe-off) in % of the gait cycle, as in the paper.
-pub const STANCE_END: usize = 63;
-/// The equilibrium switches of the paper's sets: foot-drop and heel-off, in controller phase.
+/// The foot-drop equilibrium switch of the paper's sets, in controller phase.
 pub const FOOT_DROP: f64 = 0.13;
+/// The heel-off equilibrium switch of the paper's sets, in controller phase.
 pub const HEEL_OFF: f64 = 0.40;
 
 /// Half-width (in %) of the window across a switch: wide enough for the actuator's lag and the
@@ -20,49 +19,68 @@ const JUMP_FLANK: f64 = 5.0;
 /// the local slope tends to zero and would turn any wiggle into a "jump".
 const JUMP_SCALE_FLOOR: f64 = 0.1;
 
+/// The gait metrics of one run from its mean curves (`summary.json`, `sets` and `variants`).
 #[derive(Debug, Clone, Serialize)]
 pub struct SetSummary {
+    /// The run's name.
     pub set: String,
+    /// Complete strides in the results.
     pub strides_complete: usize,
+    /// Strides averaged (the last ones).
     pub strides_used: usize,
+    /// Mean stride duration, heel strike to heel strike.
     pub stride_duration_s: f64,
+    /// Ankle angle metrics.
     pub kinematics: Kinematics,
+    /// Torque metrics.
     pub kinetics: Kinetics,
+    /// Ankle power metrics.
     pub power: Power,
+    /// Stride-to-stride variability.
     pub variability: Variability,
-    /// What the plant did beside the findings (demo/report.rs): ankle range, the ankle against
+    /// What the plant did beside the findings ([`crate::report`]): ankle range, the ankle against
     /// Schwartz et al. (2008), vertical GRF humps, stops and drive envelope. Set by the demo
     /// from the results table; not read by any finding.
     pub plant_report: Option<legsim_gait::report::PlantReport>,
 }
 
+/// Ankle angle metrics of the mean stride (rad, + dorsiflexion; phases in %).
 #[derive(Debug, Clone, Serialize)]
 pub struct Kinematics {
     /// Least dorsiflexed angle just after heel strike (0-15 %): loading-response plantarflexion.
     pub loading_min_angle_rad: f64,
+    /// Where that minimum is.
     pub loading_min_angle_percent: f64,
     /// Peak dorsiflexion over stance (0-63 %).
     pub peak_stance_dorsiflexion_rad: f64,
+    /// Where that peak is.
     pub peak_stance_dorsiflexion_percent: f64,
     /// Peak dorsiflexion in mid and terminal stance (30-63 %).
     pub terminal_stance_dorsiflexion_rad: f64,
+    /// Where that peak is.
     pub terminal_stance_dorsiflexion_percent: f64,
     /// Push-off plantarflexion: least angle over 50-75 %.
     pub push_off_plantarflexion_rad: f64,
+    /// Where that minimum is.
     pub push_off_plantarflexion_percent: f64,
     /// Where the descent from the terminal-stance peak to the push-off minimum is half done.
     pub half_descent_percent: f64,
     /// Peak swing dorsiflexion: greatest angle over 63-100 %.
     pub peak_swing_dorsiflexion_rad: f64,
+    /// Where that peak is.
     pub peak_swing_dorsiflexion_percent: f64,
+    /// Greatest minus least angle over the cycle.
     pub range_of_motion_rad: f64,
+    /// Least foot clearance over 68-95 % (mid and late swing), if recorded.
     pub min_swing_foot_clearance_m: Option<f64>,
 }
 
+/// Torque metrics of the mean stride (N.m, + plantarflexor).
 #[derive(Debug, Clone, Serialize)]
 pub struct Kinetics {
     /// Peak plantarflexor moment of the applied torque over the cycle.
     pub peak_torque_nm: f64,
+    /// Where that peak is.
     pub peak_torque_percent: f64,
     /// Peak applied torque in mid and terminal stance (30-63 %).
     pub terminal_stance_peak_torque_nm: f64,
@@ -70,19 +88,26 @@ pub struct Kinetics {
     pub early_swing_mean_torque_nm: f64,
     /// Median |change per %| of the mean torque over stance: the scale of the jump index.
     pub typical_stance_slope_nm_per_percent: f64,
+    /// The jump at the foot-drop switch ([`FOOT_DROP`]).
     pub jump_foot_drop: Jump,
+    /// The jump at the heel-off switch ([`HEEL_OFF`]).
     pub jump_heel_off: Jump,
+    /// The controller's commanded torque, if recorded.
     pub commanded: Option<CommandedTorque>,
     /// Peak heel load-cell force of the mean stride (what the controller's heel strike sees).
     pub peak_heel_force_n: Option<f64>,
 }
 
+/// Metrics of the commanded torque (`controller.ankle_torque`), before the actuator.
 #[derive(Debug, Clone, Serialize)]
 pub struct CommandedTorque {
+    /// Its peak over the cycle.
     pub peak_torque_nm: f64,
     /// Largest |commanded - applied| of the mean curves: how far the actuator lags.
     pub max_tracking_error_nm: f64,
+    /// Its jump at the foot-drop switch.
     pub jump_foot_drop: Jump,
+    /// Its jump at the heel-off switch.
     pub jump_heel_off: Jump,
 }
 
@@ -100,19 +125,28 @@ pub struct CommandedTorque {
 /// small index (see the tests on normative human moments).
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct Jump {
+    /// The switch, in controller phase.
     pub controller_phase: f64,
+    /// Where on the true cycle the controller's phase passes it, %.
     pub percent: f64,
+    /// Torque change over the 3 % window across the switch.
     pub change_nm: f64,
+    /// The change the local trend accounts for.
     pub trend_nm: f64,
+    /// `change_nm - trend_nm`.
     pub excess_nm: f64,
+    /// The local scale: median |per-% change| of the flanks, with its floor.
     pub local_slope_nm_per_percent: f64,
+    /// `|excess_nm| / local_slope_nm_per_percent`.
     pub index: f64,
 }
 
+/// Ankle power metrics of the mean stride (W, + generation).
 #[derive(Debug, Clone, Serialize)]
 pub struct Power {
     /// Peak generation over push-off (40-70 %).
     pub peak_push_off_w: f64,
+    /// Where that peak is.
     pub peak_push_off_percent: f64,
     /// Peak absorption (most negative power) over the cycle.
     pub peak_absorption_w: f64,
@@ -120,14 +154,18 @@ pub struct Power {
     pub net_work_j: f64,
 }
 
+/// Stride-to-stride SD of the curves, averaged over the cycle.
 #[derive(Debug, Clone, Serialize)]
 pub struct Variability {
     /// Stride-to-stride SD of the angle, averaged over the cycle.
     pub mean_angle_sd_rad: f64,
+    /// The same of the applied torque, N.m.
     pub mean_torque_sd_nm: f64,
+    /// The same of the ankle power, W.
     pub mean_power_sd_w: f64,
 }
 
+/// The metrics of `cycle` for the run `set` (its `plant_report` left to the caller).
 pub fn summarise(set: &str, cycle: &GaitCycle) -> SetSummary {
     SetSummary {
         set: set.to_owned(),
@@ -219,15 +257,21 @@ fn power(cycle: &GaitCycle) -> Power {
     }
 }
 
+/// A value of a mean curve and where it is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Extremum {
+    /// The value.
     pub value: f64,
+    /// Its percent of the gait cycle.
     pub percent: f64,
 }
 
+/// Which extreme [`extremum`] looks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Extreme {
+    /// The least value.
     Min,
+    /// The greatest value.
     Max,
 }
 
@@ -249,6 +293,7 @@ pub fn extremum(curve: &Curve, lo: usize, hi: usize, which: Extreme) -> Extremum
     }
 }
 
+/// Mean of the mean curve over `lo..=hi` %.
 pub fn window_mean(curve: &Curve, lo: usize, hi: usize) -> f64 {
     let values = &curve.mean[lo..=hi];
     values.iter().sum::<f64>() / values.len() as f64
@@ -353,8 +398,9 @@ fn trapezoid(values: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::super::analysis::{analyse, tests::synthetic_table};
     use super::*;
+    use crate::test_support::synthetic_table;
+    use legsim_gait::analyse;
 
     fn curve(f: impl Fn(f64) -> f64) -> Curve {
         Curve {
@@ -425,8 +471,8 @@ mod tests {
 
 #[cfg(test)]
 mod normative {
-    use super::super::analysis::interpolate;
     use super::*;
+    use legsim_gait::interpolate;
 
     /// The ankle moment (N.m for 68 kg) of Schwartz et al. (2008) at one speed, on the 0-100 % grid.
     fn ankle_moment(speed: &str) -> Curve {
@@ -469,7 +515,7 @@ mod normative {
     /// The threshold of finding 5 must not call a smooth human moment abrupt.
     #[test]
     fn smooth_human_moments_stay_below_the_jump_threshold() {
-        use super::super::findings::JUMP_THRESHOLD;
+        use crate::findings::JUMP_THRESHOLD;
         for speed in ["VerySlow", "Slow", "Free", "Fast", "VeryFast"] {
             let moment = ankle_moment(speed);
             for percent in [13.0, 40.0] {

@@ -118,7 +118,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .and_then(|s| s.to_str())
             .unwrap_or("run")
             .to_owned();
-        let w = crate::opensim::export_run(out, &args.params, dir, &stem)?;
+        let w = legsim_demo::opensim::export_run(out, &args.params, dir, &stem)?;
         eprintln!(
             "legsim run: OpenSim model {}, motion {}, ground reaction {} ({})",
             w.model.display(),

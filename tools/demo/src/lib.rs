@@ -1,0 +1,595 @@
+//! `legsim-demo`: the paper's treadmill experiment in co-simulation, what `legsim demo` runs.
+//!
+//! For each tuned set (and, beyond the paper, each [`beyond::VARIANTS`] run of it) the packed
+//! treadmill system is co-simulated for a number of strides into `results_<run>.csv`; each
+//! results table is then analysed over its last strides ([`legsim_gait::analyse`]), summarised
+//! ([`summary`]), reported against the normative gait ([`report`]) and the paper's findings are
+//! tested on the summaries ([`findings`]). [`Analysis::write`] writes `summary.json`,
+//! `gait_cycle.csv`, `gait_cycle.png`, the OpenSim files of each set ([`opensim`]) and the
+//! stride animations ([`animate`]).
+//!
+//! ```no_run
+//! use legsim_demo::{DemoOptions, Results};
+//!
+//! let options = DemoOptions {
+//!     results: Results::Existing,
+//!     ..DemoOptions::paper("out".into())
+//! };
+//! let report = legsim_demo::run(&options)?;
+//! print!("{}{}", report.analysis.tables(), report.written.listing());
+//! # anyhow::Ok(())
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod animate;
+pub mod beyond;
+pub mod export;
+pub mod findings;
+pub mod opensim;
+pub mod plant_params;
+pub mod plot;
+pub mod report;
+pub mod simulate;
+pub mod summary;
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use legsim_gait::{GaitCycle, Table};
+use serde::Serialize;
+
+use findings::{Finding, Summaries};
+
+/// The paper's belt speed (data/paper_parameter_sets.json `experiment`), m/s.
+pub const BELT_SPEED: f64 = 0.7;
+/// The paper's stride period, s.
+pub const STRIDE_PERIOD: f64 = 1.3;
+/// The co-simulation's communication step, s.
+pub const STEP: f64 = 0.001;
+/// The paper's subject's mass (`experiment.subject_mass_kg`), kg: passed to the plant
+/// explicitly, and the body mass and weight the report normalises the kinetics by.
+pub const BODY_MASS: f64 = 68.0;
+/// The paper's subject's height (`experiment.subject_height_m`), m: passed to the plant
+/// explicitly, and the height of the report's non-dimensional speed.
+pub const BODY_HEIGHT: f64 = 1.70;
+
+/// The most strides `strides` and `average_last` accept: 50 times the paper's 20, 1300 s
+/// simulated per run (seconds of computing each); more is no better an average, and an
+/// unbounded count ran for days.
+pub const MAX_STRIDES: usize = 1000;
+
+/// What one demo runs and where it writes (plain data; `legsim demo`'s options).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoOptions {
+    /// Directory of the results CSVs and every output.
+    pub out: PathBuf,
+    /// Tuned parameter sets to run (`A`..`D`), in order.
+    pub sets: Vec<String>,
+    /// Strides simulated per run (1..=[`MAX_STRIDES`]).
+    pub strides: usize,
+    /// Complete strides, counted from the end, that the averages use (1..=[`MAX_STRIDES`]).
+    pub average_last: usize,
+    /// Where the results CSVs come from.
+    pub results: Results,
+    /// Only the paper's sets, not the variants with the features beyond the paper.
+    pub paper_only: bool,
+    /// Every run's `INSTANCE.NAME=VALUE` overrides, after the protocol's own.
+    pub params: Vec<String>,
+}
+
+/// Where the `results_<run>.csv` files come from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Results {
+    /// Co-simulated from the packed treadmill system `ssp` (an SSP with the `<set>_tuned`
+    /// parameter sets).
+    Simulate {
+        /// The SSP package.
+        ssp: PathBuf,
+    },
+    /// Already in `out` (a variant's file may be missing: it is then skipped).
+    Existing,
+}
+
+impl DemoOptions {
+    /// The paper's experiment into `out`: sets A-D, 20 strides, the last 15 averaged, the
+    /// variants included, simulated from `out/treadmill.ssp`.
+    pub fn paper(out: PathBuf) -> DemoOptions {
+        DemoOptions {
+            results: Results::Simulate {
+                ssp: out.join("treadmill.ssp"),
+            },
+            out,
+            sets: ["A", "B", "C", "D"].map(str::to_owned).to_vec(),
+            strides: 20,
+            average_last: 15,
+            paper_only: false,
+            params: vec![],
+        }
+    }
+
+    /// Refuses an empty set list and stride counts outside 1..=[`MAX_STRIDES`] (named as the
+    /// CLI's options).
+    pub fn validate(&self) -> Result<()> {
+        if self.sets.is_empty() {
+            bail!("--set names no parameter set");
+        }
+        for (option, value) in [
+            ("--strides", self.strides),
+            ("--average-last", self.average_last),
+        ] {
+            if !(1..=MAX_STRIDES).contains(&value) {
+                bail!("{option} {value} is outside 1..={MAX_STRIDES}");
+            }
+        }
+        Ok(())
+    }
+
+    fn simulated(&self) -> bool {
+        matches!(self.results, Results::Simulate { .. })
+    }
+}
+
+/// Validates `options` and creates the output directory: before anything is packed into it.
+pub fn prepare(options: &DemoOptions) -> Result<()> {
+    options.validate()?;
+    std::fs::create_dir_all(&options.out)
+        .with_context(|| format!("cannot create {}", options.out.display()))
+}
+
+/// The results CSV of the run `name` in `out`.
+pub fn results_path(out: &Path, name: &str) -> PathBuf {
+    out.join(format!("results_{name}.csv"))
+}
+
+/// The analysed demo and the files it wrote.
+#[derive(Debug)]
+pub struct DemoReport {
+    /// Summaries, findings and the console tables.
+    pub analysis: Analysis,
+    /// The output files.
+    pub written: Written,
+}
+
+/// The whole demo: [`prepare`], [`analyse`], [`Analysis::write`].
+pub fn run(options: &DemoOptions) -> Result<DemoReport> {
+    prepare(options)?;
+    let analysis = analyse(options)?;
+    let written = analysis.write(options)?;
+    Ok(DemoReport { analysis, written })
+}
+
+/// Every run analysed: summaries of the sets and of the variants, the findings, and the
+/// gait cycles behind the figure and `gait_cycle.csv`.
+#[derive(Debug)]
+pub struct Analysis {
+    /// Per paper set.
+    pub summaries: Summaries,
+    /// Per variant run (beyond the paper), same fields.
+    pub variants: Summaries,
+    /// The paper's findings, then the lines beyond it.
+    pub findings: Vec<Finding>,
+    /// The gait cycle of each paper set.
+    pub cycles: BTreeMap<String, GaitCycle>,
+    /// The normative speed group the report compares with.
+    pub group: legsim_gait::normative::SpeedGroup,
+}
+
+/// Simulates the runs (with [`Results::Simulate`]), then analyses them and tests the findings.
+/// Writes the results CSVs only.
+pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
+    prepare(options)?;
+    if let Results::Simulate { ssp } = &options.results {
+        simulate::run_sets(ssp, options)?;
+    }
+    let runs = analyse_runs(options)?;
+    let summarise = |cycles: &BTreeMap<String, GaitCycle>| -> Summaries {
+        cycles
+            .iter()
+            .map(|(name, cycle)| {
+                let mut summary = summary::summarise(name, cycle);
+                summary.plant_report = runs.reports.get(name).copied();
+                (name.clone(), summary)
+            })
+            .collect()
+    };
+    let summaries = summarise(&runs.cycles);
+    let variants = summarise(&runs.variant_cycles);
+    let mut findings = findings::evaluate(&summaries);
+    if !options.paper_only {
+        findings.push(beyond::smooth_transitions(
+            &summaries,
+            &variants,
+            &runs.cycles,
+            &runs.variant_cycles,
+        ));
+        findings.push(beyond::state_phase(&runs.phase_rms));
+    }
+    Ok(Analysis {
+        summaries,
+        variants,
+        findings,
+        cycles: runs.cycles,
+        group: report::normative_group(&options.params),
+    })
+}
+
+impl Analysis {
+    /// The console text: the headline numbers per set, the report on the plant, the findings.
+    pub fn tables(&self) -> String {
+        let report_rows: Vec<_> = self
+            .summaries
+            .iter()
+            .chain(&self.variants)
+            .filter_map(|(name, s)| Some((name.as_str(), s.plant_report.as_ref()?)))
+            .collect();
+        format!(
+            "{}\n{}\n{}",
+            summary_table(&self.summaries),
+            report::table(report_rows, self.group),
+            findings::table(&self.findings)
+        )
+    }
+
+    /// Writes `summary.json`, `gait_cycle.csv`, `gait_cycle.png`, the OpenSim files and the
+    /// stride animations into `options.out`, in that order; each file is replaced whole.
+    pub fn write(&self, options: &DemoOptions) -> Result<Written> {
+        let out = &options.out;
+        let written = Written {
+            summary: out.join("summary.json"),
+            gait_cycle_csv: out.join("gait_cycle.csv"),
+            gait_cycle_png: out.join("gait_cycle.png"),
+            opensim: None,
+            stride_figures: None,
+        };
+        write_summary(&written.summary, options, self)?;
+        export::write_gait_cycle_csv(&written.gait_cycle_csv, &self.cycles)?;
+        let series: Vec<plot::Series> = self
+            .cycles
+            .iter()
+            .map(|(set, cycle)| plot::Series { set, cycle })
+            .collect();
+        plot::gait_cycle_png(&written.gait_cycle_png, &series)?;
+        let opensim = export_opensim(options, self.cycles.keys())?;
+        let stride_figures = animate::write_stride_figures(out, &options.sets, &options.params)?;
+        Ok(Written {
+            opensim,
+            stride_figures,
+            ..written
+        })
+    }
+}
+
+/// The files [`Analysis::write`] wrote.
+#[derive(Debug, Clone)]
+pub struct Written {
+    /// `summary.json`: metadata, per-run summaries, findings.
+    pub summary: PathBuf,
+    /// `gait_cycle.csv`: the mean and SD curves behind the figure.
+    pub gait_cycle_csv: PathBuf,
+    /// `gait_cycle.png`: angle, torque and power over the gait cycle.
+    pub gait_cycle_png: PathBuf,
+    /// The directory of the OpenSim files, unless a results file lacked the plant's pose.
+    pub opensim: Option<PathBuf>,
+    /// The stride animations and the phase grid, unless a results file lacked the pose.
+    pub stride_figures: Option<Vec<PathBuf>>,
+}
+
+impl Written {
+    /// The console lines that say what was written.
+    pub fn listing(&self) -> String {
+        let mut out = String::new();
+        if let Some(dir) = &self.opensim {
+            let _ = writeln!(
+                out,
+                "wrote OpenSim model, motion and ground reaction of each set to {}",
+                dir.display()
+            );
+        }
+        let _ = writeln!(
+            out,
+            "\nwrote {}, {}, {}",
+            self.summary.display(),
+            self.gait_cycle_csv.display(),
+            self.gait_cycle_png.display()
+        );
+        if let Some(files) = &self.stride_figures {
+            let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
+            let _ = writeln!(out, "wrote {}", names.join(", "));
+        }
+        out
+    }
+}
+
+/// Each set's run as OpenSim files in `OUT/opensim/` ([`opensim`]): the model with the
+/// protocol's body, its motion and ground reaction; `None` (with a warning) if a results file
+/// lacks the plant's pose outputs.
+fn export_opensim<'a>(
+    options: &DemoOptions,
+    sets: impl Iterator<Item = &'a String>,
+) -> Result<Option<PathBuf>> {
+    let mut params = vec![
+        format!("plant.body_mass={BODY_MASS}"),
+        format!("plant.body_height={BODY_HEIGHT}"),
+    ];
+    params.extend(options.params.iter().cloned());
+    let dir = options.out.join("opensim");
+    for set in sets {
+        let results = results_path(&options.out, set);
+        if let Some(column) = opensim::missing_output(&results)? {
+            eprintln!(
+                "legsim demo: warning: no OpenSim export: {} has no column `{column}`",
+                results.display()
+            );
+            return Ok(None);
+        }
+        opensim::export_run(&results, &params, &dir, set)
+            .with_context(|| format!("OpenSim export of set {set}"))?;
+    }
+    Ok(Some(dir))
+}
+
+/// The analysed runs: gait cycles of the paper's sets and of the variants, every run's
+/// RMS phase error and every run's report on the plant ([`report`]).
+struct Runs {
+    cycles: BTreeMap<String, GaitCycle>,
+    variant_cycles: BTreeMap<String, GaitCycle>,
+    phase_rms: BTreeMap<String, f64>,
+    reports: BTreeMap<String, legsim_gait::report::PlantReport>,
+}
+
+/// The sets, then the variants ([`beyond`]) whose results exist (they are optional with
+/// [`Results::Existing`]).
+fn analyse_runs(options: &DemoOptions) -> Result<Runs> {
+    let variants = beyond::variants_of(&options.sets)
+        .filter(|_| !options.paper_only)
+        .map(|v| v.name.to_string())
+        .filter(|name| options.simulated() || results_path(&options.out, name).is_file());
+    let mut runs = Runs {
+        cycles: BTreeMap::new(),
+        variant_cycles: BTreeMap::new(),
+        phase_rms: BTreeMap::new(),
+        reports: BTreeMap::new(),
+    };
+    let group = report::normative_group(&options.params);
+    for name in options.sets.iter().cloned().chain(variants) {
+        let path = results_path(&options.out, &name);
+        let table = Table::read_csv(&path)?;
+        let cycle = legsim_gait::analyse(&table, options.average_last)
+            .with_context(|| format!("gait-cycle analysis of {}", path.display()))?;
+        if cycle.strides_used < options.average_last {
+            eprintln!(
+                "legsim demo: warning: {name}: only {} complete strides, averaging all of them",
+                cycle.strides_used
+            );
+        }
+        let plant_report = report::report(&table, options.average_last, group)
+            .with_context(|| format!("plant report of {}", path.display()))?;
+        runs.reports.insert(name.clone(), plant_report);
+        if let Some(rms) = beyond::phase_rms(&table, options.average_last) {
+            runs.phase_rms.insert(name.clone(), rms);
+        }
+        let into = if options.sets.contains(&name) {
+            &mut runs.cycles
+        } else {
+            &mut runs.variant_cycles
+        };
+        into.insert(name, cycle);
+    }
+    Ok(runs)
+}
+
+#[derive(Serialize)]
+struct SummaryFile<'a> {
+    metadata: Metadata,
+    sets: &'a Summaries,
+    /// The runs with a feature beyond the paper ([`beyond`]), same fields as `sets`.
+    variants: &'a Summaries,
+    findings: &'a [Finding],
+}
+
+#[derive(Serialize)]
+struct Metadata {
+    tool: String,
+    source: &'static str,
+    sets: Vec<String>,
+    strides_simulated: Option<usize>,
+    average_last: usize,
+    belt_speed_m_per_s: f64,
+    stride_period_s: f64,
+    step_s: f64,
+    conventions: &'static str,
+    windows: &'static str,
+    jump_index: &'static str,
+    jump_threshold: f64,
+    /// Every run's parameters beyond the protocol (`--param`), in order.
+    params: Vec<String>,
+    /// The subject and the normative gait of each run's `plant_report`.
+    normative_reference: report::NormativeReference,
+}
+
+fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analysis) -> Result<()> {
+    let simulated = options.simulated();
+    let file = SummaryFile {
+        metadata: Metadata {
+            // The workspace shares one version: the demo's is the CLI's.
+            tool: format!("legsim {}", env!("CARGO_PKG_VERSION")),
+            source: if simulated {
+                "co-simulation"
+            } else {
+                "existing results CSV files"
+            },
+            sets: options.sets.clone(),
+            strides_simulated: simulated.then_some(options.strides),
+            average_last: options.average_last,
+            belt_speed_m_per_s: BELT_SPEED,
+            stride_period_s: STRIDE_PERIOD,
+            step_s: STEP,
+            conventions: "SI units; angle + = dorsiflexion (rad); torque + = plantarflexor \
+                          moment (N.m, plant.applied_torque); power + = generation (W); \
+                          phases in % of the gait cycle from the prescribed heel strike \
+                          (plant.gait_phase), values from the mean curve of the strides used",
+            windows: "stance 0-63 %, loading 0-15 %, terminal stance 30-63 %, push-off angle \
+                      50-75 %, push-off power 40-70 %, swing 63-100 %, early swing 63-75 %",
+            jump_index: "|T(p+1.5) - T(p-1.5) - 3 m| / median |d| of the flanks, with p = \
+                         where the controller phase passes the switch (% of the true cycle), \
+                         d = per-% changes of the mean torque within 5 % beyond the window on \
+                         either side, m = their median",
+            jump_threshold: findings::JUMP_THRESHOLD,
+            params: options.params.clone(),
+            normative_reference: report::normative_reference(analysis.group),
+        },
+        sets: &analysis.summaries,
+        variants: &analysis.variants,
+        findings: &analysis.findings,
+    };
+    let text = serde_json::to_string_pretty(&file)?;
+    legsim_cosim::output::write_atomic(path, (text + "\n").as_bytes())
+}
+
+/// The headline numbers per set, in the units customary for gait plots.
+fn summary_table(sets: &Summaries) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "set  strides  stance DF (deg @%)  push-off PF (deg @%)  swing DF (deg)  peak torque (N.m @%)  \
+         jump 13/40 %  push-off power (W)  angle SD (deg)"
+    );
+    for s in sets.values() {
+        let (k, t, p) = (&s.kinematics, &s.kinetics, &s.power);
+        let _ = writeln!(
+            out,
+            "{:<3}  {:>7}  {:>10.1} @{:>3.0}     {:>10.1} @{:>3.0}      {:>10.1}      {:>10.1} @{:>3.0}        {:>5.1}/{:<5.1}  {:>14.1}      {:>10.2}",
+            s.set,
+            s.strides_used,
+            k.peak_stance_dorsiflexion_rad.to_degrees(),
+            k.peak_stance_dorsiflexion_percent,
+            k.push_off_plantarflexion_rad.to_degrees(),
+            k.push_off_plantarflexion_percent,
+            k.peak_swing_dorsiflexion_rad.to_degrees(),
+            t.peak_torque_nm,
+            t.peak_torque_percent,
+            t.jump_foot_drop.index,
+            t.jump_heel_off.index,
+            p.peak_push_off_w,
+            s.variability.mean_angle_sd_rad.to_degrees(),
+        );
+    }
+    out
+}
+
+/// Synthetic results of the tests, as the master would write them.
+#[cfg(test)]
+pub(crate) mod test_support {
+    use std::path::Path;
+
+    use legsim_gait::{Columns, Table, synthetic};
+
+    /// A synthetic gait (legsim_gait::synthetic): angle a sine of the phase, torque a smooth
+    /// hump plus an optional step of `torque_step` N.m from 40 % to the end of stance, power
+    /// from the two.
+    pub fn synthetic_table(strides: usize, torque_step: f64) -> Table {
+        Table::from_columns(synthetic::columns(strides, torque_step)).unwrap()
+    }
+
+    /// Write `table` in the contract's CSV layout (the master's job in production).
+    pub fn write_csv(table: &Table, path: &Path) {
+        let mut csv = csv::Writer::from_path(path).unwrap();
+        csv.write_record(table.names()).unwrap();
+        let columns: Vec<&[f64]> = table
+            .names()
+            .iter()
+            .map(|n| table.column(n).unwrap())
+            .collect();
+        for row in 0..table.rows() {
+            csv.write_record(columns.iter().map(|c| c[row].to_string()))
+                .unwrap();
+        }
+        csv.flush().unwrap();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_support::{synthetic_table, write_csv};
+    use super::*;
+    use legsim_gait::{POINTS, Stride, complete_strides, heel_strikes, interpolate, resample};
+
+    #[test]
+    fn analyses_existing_csvs_end_to_end() {
+        let dir = tempfile::tempdir().unwrap();
+        for (set, step) in [("A", 6.0), ("B", 0.0)] {
+            let table = synthetic_table(6, step);
+            write_csv(&table, &results_path(dir.path(), set));
+        }
+        let options = DemoOptions {
+            out: dir.path().to_owned(),
+            sets: vec!["A".into(), "B".into()],
+            strides: 6,
+            average_last: 15,
+            results: Results::Existing,
+            paper_only: false,
+            params: vec![],
+        };
+        run(&options).unwrap();
+        let json: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join("summary.json")).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(json["sets"]["A"]["strides_used"], 6);
+        // The report on the plant: what the synthetic gait does not record is null.
+        let report = &json["sets"]["A"]["plant_report"];
+        assert_eq!(report["normative"]["speed_group"], "Slow");
+        assert_eq!(report["normative"]["angle_deg"]["points"], 51);
+        assert!(report["ankle_angle_deg"]["mean"]["max"].as_f64().unwrap() > 11.0);
+        assert!(report["vertical_grf_bw"].is_null());
+        assert!(report["limits"]["stop_engaged_percent"].is_null());
+        assert!(report["limits"]["drive_limited_percent"].is_null());
+        assert_eq!(
+            json["metadata"]["normative_reference"]["speed_group"],
+            "Slow"
+        );
+        // Seven findings of the paper, two lines beyond it (no variant results here).
+        assert_eq!(json["findings"].as_array().unwrap().len(), 9);
+        assert_eq!(json["findings"][0]["verdict"], "not_evaluated");
+        assert_eq!(json["findings"][6]["kind"], "paper");
+        assert_eq!(json["findings"][7]["kind"], "beyond_paper");
+        assert_eq!(json["findings"][7]["verdict"], "not_evaluated");
+    }
+
+    #[test]
+    fn stride_counts_outside_the_bounds_are_refused_by_option() {
+        let mut options = DemoOptions::paper("out".into());
+        assert!(options.validate().is_ok());
+        options.average_last = 0;
+        let e = options.validate().unwrap_err();
+        assert_eq!(e.to_string(), "--average-last 0 is outside 1..=1000");
+        options.sets.clear();
+        assert!(options.validate().is_err());
+    }
+
+    #[test]
+    fn the_demo_table_feeds_the_shared_analysis() {
+        let cycle = legsim_gait::analyse(&synthetic_table(20, 0.0), 15).unwrap();
+        assert_eq!(cycle.strides_complete, 20);
+        assert_eq!(cycle.strides_used, 15);
+        assert_eq!(cycle.angle.mean.len(), POINTS);
+        assert!(cycle.controller_phase.is_some());
+        assert!(legsim_gait::analyse(&synthetic_table(0, 0.0), 15).is_err());
+    }
+
+    #[test]
+    fn segments_at_every_wrap() {
+        let phase = [0.0, 0.3, 0.6, 0.97, 0.01, 0.4, 0.98, 0.02, 0.5];
+        assert_eq!(heel_strikes(&phase), vec![0, 4, 7]);
+        assert_eq!(
+            complete_strides(&phase),
+            vec![Stride { start: 0, end: 4 }, Stride { start: 4, end: 7 }]
+        );
+        let cycle = resample(&phase, &phase, Stride { start: 0, end: 4 });
+        assert!((interpolate(&[0.0, 1.0], &[0.0, 2.0], 0.5) - 1.0).abs() < 1e-12);
+        assert_eq!(cycle.len(), POINTS);
+    }
+}
