@@ -13,18 +13,19 @@ use crate::safety::{FaultCause, Safety, SafetyConfig};
 use crate::timing::{Histogram, now_ns, sleep_until};
 use crate::transport::{Read, Transport};
 
-/// How sensor values reach the controller and its torque the plant within one period; the
-/// same two schemes as the co-simulation master (`legsim run --coupling`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum Coupling {
-    /// Sensors are set first, then the torque is read: it already answers this period's
-    /// sensors (the controller has direct feedthrough). The default.
-    #[default]
-    GaussSeidel,
-    /// The torque is read before this period's sensors are set (one period of delay).
-    Jacobi,
-}
+/// How sensor values reach the controller and its torque the plant within one period: the
+/// co-simulation master's two schemes (`legsim run --coupling`). Gauss-Seidel sets the sensors
+/// first, then reads the torque, which already answers this period's sensors (the controller
+/// has direct feedthrough); Jacobi reads the torque before this period's sensors are set (one
+/// period of delay). Named on the command line and in the config file by
+/// [`crate::config::CouplingName`].
+pub use legsim_cosim::Coupling;
+
+/// The device's coupling unless one is configured: Gauss-Seidel, where the master defaults to
+/// Jacobi. The master's Jacobi runs any system, algebraic loops included; the device has one
+/// controller fed by sensors, no loop, and a period's delay of the torque would be a phase lag
+/// on the hardware.
+pub const DEFAULT_COUPLING: Coupling = Coupling::GaussSeidel;
 
 /// What the loop does after a period's work ran past the next deadline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
