@@ -5,15 +5,12 @@
 //! Writes `DIR/history.csv` (every evaluation, as it finishes), `DIR/tuned_INSTANCE.ssv`
 //! (the best parameters of each instance, as a parameter set named `tuned`) and `DIR/tune.json`.
 
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use legsim_cosim::ssp::{Parameter, ParameterValue};
 use legsim_cosim::{Coupling, Package, RunOptions};
-use legsim_sweep::tune::{
-    Bound, Criterion, Reference, Target, Tune, TuneReport, WINTER_BODY_MASS, history_writer,
-};
+use legsim_sweep::tune::{Bound, Criterion, Reference, Target, Tune, WINTER_BODY_MASS};
+use legsim_sweep::tuned;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TargetKind {
@@ -185,17 +182,9 @@ pub fn run(args: Args) -> Result<()> {
         progress: true,
     };
     legsim_cosim::check_options(&tune.base)?;
-    // Every --param and --tune name against the FMUs before the first evaluation.
-    let mut probe = tune.base.clone();
-    probe.params.extend(
-        tune.bounds
-            .iter()
-            .map(|b| format!("{}={}", b.name, b.start.unwrap_or(0.5 * (b.lo + b.hi)))),
-    );
     let package = Package::open(&args.system)
         .with_context(|| format!("cannot open the system {}", args.system.display()))?;
-    legsim_cosim::check_assignments(&package, &probe)
-        .context("checking the tuned parameters before the first evaluation")?;
+    tuned::check_names(&tune, &package)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let history_path = args.out.join("history.csv");
@@ -204,29 +193,16 @@ pub fn run(args: Args) -> Result<()> {
     for name in ["history.csv", "tune.json"] {
         legsim_cosim::output::check_not_input("the output", &args.out.join(name), &inputs)?;
     }
-    // history.csv is written as the evaluations come, to a temporary file beside it that
-    // replaces it when the tuning ends; a failed tuning keeps its rows (the error says where)
-    // and leaves an earlier history.csv as it was.
-    let history = legsim_cosim::output::AtomicOutput::create(&history_path)?;
-    let mut sink = history_writer(&tune, history.temp_path())?;
-    let report = tune.run(Some(&mut sink)).and_then(found_something);
-    drop(sink);
-    let report = match report {
-        Ok(r) => {
-            history.commit()?;
-            r
-        }
-        Err(e) => {
-            return Err(match history.abandon(1) {
-                Some(kept) => {
-                    e.context(format!("the evaluations so far are in {}", kept.display()))
-                }
-                None => e,
-            });
-        }
-    };
-    let ssvs = write_ssvs(&args, &tune, &report)?;
-    write_json(&args.out.join("tune.json"), &tune, &report)?;
+    let report = tuned::run_with_history(&tune, &history_path)?;
+    let sets = tuned::tuned_sets(
+        &package,
+        args.parameter_set.as_deref(),
+        &args.params,
+        &tune,
+        &report,
+    )?;
+    let ssvs = tuned::write_tuned_sets(&args.out, &sets)?;
+    tuned::write_tune_json(&args.out.join("tune.json"), &tune, &report)?;
     let best = &report.best;
     let failed = report.history.iter().filter(|e| e.error.is_some()).count();
     eprintln!(
@@ -254,157 +230,4 @@ pub fn run(args: Args) -> Result<()> {
         args.out.join("tune.json").display()
     );
     Ok(())
-}
-
-/// A tuning in which every evaluation failed found nothing: an error with the reason (so
-/// that its history, .ssv and tune.json do not replace those of an earlier tuning).
-fn found_something(report: TuneReport) -> Result<TuneReport> {
-    match &report.best.error {
-        Some(e) => bail!(
-            "every one of the {} evaluations failed; the best: {e}",
-            report.history.len()
-        ),
-        None => Ok(report),
-    }
-}
-
-/// `(instance, name)` of `INSTANCE.NAME`; system-level names have no instance.
-fn split(name: &str) -> (&str, &str) {
-    name.split_once('.').unwrap_or(("system", name))
-}
-
-/// One `tuned_INSTANCE.ssv` per instance with a tuned parameter: the instance's parameters of
-/// `--parameter-set` (if any), the fixed `--param` overrides, then the best tuned values: the
-/// complete set that reproduces the best run when bound in place of the original one.
-fn write_ssvs(args: &Args, tune: &Tune, report: &TuneReport) -> Result<Vec<PathBuf>> {
-    let package = Package::open(&args.system)?;
-    let mut sets: BTreeMap<String, Vec<Parameter>> = BTreeMap::new();
-    for b in &tune.bounds {
-        sets.entry(split(&b.name).0.to_string()).or_default();
-    }
-    let set_or_insert = |params: &mut Vec<Parameter>, p: Parameter| match params
-        .iter_mut()
-        .find(|q| q.name == p.name)
-    {
-        Some(q) => *q = p,
-        None => params.push(p),
-    };
-    for (instance, params) in sets.iter_mut() {
-        if let (Some(set), Some(component)) =
-            (&args.parameter_set, package.structure.component(instance))
-        {
-            for binding in component.bindings.iter().filter(|b| &b.set.name == set) {
-                for p in &binding.set.parameters {
-                    set_or_insert(params, p.clone());
-                }
-            }
-        }
-        for fixed in &args.params {
-            let (name, value) = fixed
-                .split_once('=')
-                .with_context(|| format!("--param {fixed:?}: expected INSTANCE.NAME=VALUE"))?;
-            let (i, n) = split(name.trim());
-            if i != instance {
-                continue;
-            }
-            let value = match params.iter().find(|q| q.name == n).map(|q| &q.value) {
-                Some(ParameterValue::Integer(_)) => ParameterValue::Integer(value.trim().parse()?),
-                Some(ParameterValue::Boolean(_)) => {
-                    ParameterValue::Boolean(matches!(value.trim(), "true" | "1"))
-                }
-                Some(ParameterValue::String(_)) => ParameterValue::String(value.to_string()),
-                _ => ParameterValue::Real(
-                    value
-                        .trim()
-                        .parse()
-                        .with_context(|| format!("--param {fixed:?}: not a number"))?,
-                ),
-            };
-            set_or_insert(
-                params,
-                Parameter {
-                    name: n.to_string(),
-                    value,
-                },
-            );
-        }
-        for (b, v) in tune.bounds.iter().zip(&report.best.params) {
-            let (i, n) = split(&b.name);
-            if i == instance {
-                set_or_insert(
-                    params,
-                    Parameter {
-                        name: n.to_string(),
-                        value: ParameterValue::Real(*v),
-                    },
-                );
-            }
-        }
-    }
-    sets.iter()
-        .map(|(instance, params)| {
-            let path = args.out.join(format!("tuned_{instance}.ssv"));
-            let text = legsim_cosim::ssp::ssv_text("tuned", params);
-            legsim_cosim::output::write_atomic(&path, text.as_bytes())?;
-            Ok(path)
-        })
-        .collect()
-}
-
-fn write_json(path: &Path, tune: &Tune, report: &TuneReport) -> Result<()> {
-    let best = &report.best;
-    let params: serde_json::Map<String, serde_json::Value> = tune
-        .bounds
-        .iter()
-        .zip(&best.params)
-        .map(|(b, v)| (b.name.clone(), (*v).into()))
-        .collect();
-    let terms: serde_json::Map<String, serde_json::Value> = tune
-        .target
-        .term_names()
-        .iter()
-        .zip(&best.terms)
-        .map(|(n, v)| (n.to_string(), (*v).into()))
-        .collect();
-    let bounds: Vec<serde_json::Value> = tune
-        .bounds
-        .iter()
-        .map(|b| serde_json::json!({"name": b.name, "lo": b.lo, "hi": b.hi, "start": b.start}))
-        .collect();
-    let target = match &tune.target {
-        Target::Reference(r) => serde_json::json!({
-            "kind": "reference",
-            "weight_angle": r.weight_angle,
-            "weight_torque": r.weight_torque,
-            "objective": "w_a (RMSE_angle / range_angle)^2 + w_t (RMSE_torque / range_torque)^2",
-        }),
-        Target::Criterion(c) => serde_json::json!({
-            "kind": "criterion",
-            "dorsiflexion_rad": c.dorsiflexion_rad,
-            "clearance_m": c.clearance_m,
-            "objective": "((DF - target) / 0.05 rad)^2 + (max(0, c_min - clearance) / 0.01 m)^2",
-        }),
-    };
-    let json = serde_json::json!({
-        "tool": format!("legsim {}", env!("CARGO_PKG_VERSION")),
-        "system": tune.system.display().to_string(),
-        "target": target,
-        "bounds": bounds,
-        "best": {
-            "evaluation": best.index,
-            "objective": best.objective,
-            "params": params,
-            "terms": terms,
-        },
-        "evaluations": report.history.len(),
-        "failed": report.history.iter().filter(|e| e.error.is_some()).count(),
-        "iterations": report.iterations,
-        "termination": report.termination,
-        "elapsed_s": report.elapsed.as_secs_f64(),
-        "objective_history": report.history.iter().map(|e| e.objective).collect::<Vec<_>>(),
-    });
-    legsim_cosim::output::write_atomic(
-        path,
-        (serde_json::to_string_pretty(&json)? + "\n").as_bytes(),
-    )
 }

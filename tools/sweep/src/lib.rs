@@ -9,10 +9,12 @@
 //! - [`png`]: PNG figures drawn in memory and written atomically (also the demo's and the
 //!   estimator's).
 //! - [`plot`]: a heat map (two parameters) or a line (one) of a metric of `runs.csv`.
+//! - [`resume`]: the fixed options recorded beside `runs.csv`, checked before resuming.
 //! - [`runs`]: the `runs.csv` table: writing, resuming, merging shards.
 //! - [`stage`]: per-worker copies of the system with the FMUs unpacked once.
 //! - [`sweep`]: running the pending runs in parallel.
 //! - [`tune`]: Nelder-Mead tuning of parameters against a reference gait or a criterion.
+//! - [`tuned`]: a tuning's outputs: its history, the tuned parameter sets, `tune.json`.
 #![forbid(unsafe_code)]
 
 pub mod grid;
@@ -20,11 +22,13 @@ pub mod metrics;
 pub mod parquet;
 pub mod plot;
 pub mod png;
+pub mod resume;
 pub mod runs;
 pub mod shard;
 pub mod stage;
 pub mod sweep;
 pub mod tune;
+pub mod tuned;
 
 pub use grid::{Axis, Grid};
 pub use metrics::Metric;
