@@ -297,8 +297,8 @@ fn equal_aspect(view: &View, pixels: (u32, u32)) -> ((f64, f64), (f64, f64)) {
     (around(view.x, w), around(view.y, h))
 }
 
-/// Frames of the stride's GIF: one per [`FRAME_DELAY_MS`] of the stride, within 25-50. Rounded
-/// up, so that the frames are at most that far apart and the delay below rounds to it.
+/// Frames of the stride's GIF: one per 40 ms (`FRAME_DELAY_MS`) of the stride, within 25-50.
+/// Rounded up, so that the frames are at most that far apart and the delay below rounds to it.
 pub fn frame_count(duration: f64) -> usize {
     let frames = (duration * 1000.0 / FRAME_DELAY_MS).ceil();
     (frames as usize).clamp(MIN_FRAMES, MAX_FRAMES)
