@@ -8,7 +8,7 @@
 //!
 //! Interface versioning: the GUID ([`guid`]) is a hash of the interface, and a model's
 //! `version` is meant to change exactly when the GUID does (the project's test
-//! `tools/legsim/tests/interface_versions.rs` holds every released pair). A declaration the
+//! each model's `src/releases.rs` holds its released pairs). A declaration the
 //! standard forbids (a causality /
 //! variability pair that does not exist, a missing start value, an unknown unit, ...) is a
 //! programming error: the generators panic with [`validate`]'s message.

@@ -1,8 +1,10 @@
 //! The interface of a model as the release policy sees it: its GUID, a hash of the interface
 //! (so it changes exactly when the interface does), and the release data the packaging adds.
 //!
-//! Interface versioning: a model's `version` is meant to change exactly when the GUID does
-//! (the project's test `tools/legsim/tests/interface_versions.rs` holds every released pair).
+//! Interface versioning: a model's `version` changes exactly when the GUID does; each model
+//! keeps its releases ([`Released`]) and the project's test
+//! `tools/legsim/tests/interface_versions.rs` holds them against the declarations
+//! ([`check_releases`]).
 
 use std::fmt::Write as _;
 
