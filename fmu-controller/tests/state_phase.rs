@@ -56,12 +56,7 @@ fn walk(
 ) -> (Vec<(f64, f64)>, Controller, VecLogger) {
     let th = winter_thigh();
     let mut log = VecLogger::default();
-    let mut c = Controller::new(None);
-    for var in &Controller::info().variables {
-        if let (Some(start), Some(set)) = (var.start, var.set) {
-            set(&mut c, start).unwrap();
-        }
-    }
+    let mut c = legsim_model::rules::model_with_start_values::<Controller>(None).unwrap();
     set(&mut c, "phase_mode", mode).unwrap();
     c.setup_experiment(0.0, None);
     c.exit_initialization_mode(&mut log);

@@ -287,12 +287,7 @@ fn closed_loop_changing(
     let mut plant = walker(overrides);
     let info = Controller::info();
     let vr = |name: &str| info.value_reference(name).unwrap() as usize;
-    let mut c = Controller::new(None);
-    for v in &info.variables {
-        if let (Some(start), Some(set)) = (v.start, v.set) {
-            set(&mut c, start).unwrap();
-        }
-    }
+    let mut c = legsim_model::rules::model_with_start_values::<Controller>(None).unwrap();
     // CONTROLLER_SET="A tuned" etc. (explore only): another paper set instead of the start values.
     if let Ok(name) = std::env::var("CONTROLLER_SET") {
         impedance_controller::paper_set(&name)
@@ -301,7 +296,9 @@ fn closed_loop_changing(
             .unwrap();
     }
     let start = (info.variables[vr(equilibrium)].get)(&c);
-    (info.variables[vr(equilibrium)].set.unwrap())(&mut c, start + delta).unwrap();
+    info.variables[vr(equilibrium)]
+        .write(&mut c, start + delta)
+        .unwrap();
     c.check_parameters().unwrap();
     let mut log = VecLogger::default();
     c.setup_experiment(0.0, None);
@@ -315,7 +312,9 @@ fn closed_loop_changing(
         // Jacobi: both read the other's outputs of the same communication point.
         let torque = (info.variables[vr("ankle_torque")].get)(&c);
         for name in inputs {
-            (info.variables[vr(name)].set.unwrap())(&mut c, plant.get(name)).unwrap();
+            info.variables[vr(name)]
+                .write(&mut c, plant.get(name))
+                .unwrap();
         }
         // What the FMI layer does after a set of the inputs, before fmi2DoStep.
         assert_ne!(

@@ -9,12 +9,8 @@ pub const H: f64 = 0.001;
 /// A controller with every declared start value applied through its setter, initialized at
 /// `start_time` (what the layer does between instantiate and exit initialization mode).
 pub fn initialized_at(start_time: f64, log: &mut VecLogger) -> Controller {
-    let mut c = Controller::new(None);
-    for var in &Controller::info().variables {
-        if let (Some(start), Some(set)) = (var.start, var.set) {
-            set(&mut c, start).unwrap_or_else(|e| panic!("start value of {}: {e}", var.name));
-        }
-    }
+    let mut c = legsim_model::rules::model_with_start_values::<Controller>(None)
+        .unwrap_or_else(|e| panic!("{e}"));
     c.check_parameters().expect("start values are consistent");
     c.setup_experiment(start_time, None);
     assert_ne!(c.exit_initialization_mode(log), Status::Error);

@@ -20,15 +20,9 @@ impl Sim {
     /// Instantiates, applies every start value, then `overrides`, and initialises at t = 0.
     pub fn new(overrides: &[(&str, f64)]) -> Sim {
         let info = Plant::info();
-        let mut plant = Plant::new(None);
-        for v in &info.variables {
-            if let (Some(start), Some(set)) = (v.start, v.set) {
-                set(&mut plant, start).unwrap();
-            }
-        }
+        let mut plant = legsim_model::rules::model_with_start_values::<Plant>(None).unwrap();
         for (name, value) in overrides {
-            let set = info.variables[vr(name)].set.expect("settable");
-            set(&mut plant, *value).unwrap();
+            info.variables[vr(name)].write(&mut plant, *value).unwrap();
         }
         plant.check_parameters().unwrap();
         let mut log = VecLogger::default();
@@ -55,8 +49,9 @@ impl Sim {
     }
 
     pub fn set(&mut self, name: &str, value: f64) {
-        let set = Plant::info().variables[vr(name)].set.expect("settable");
-        set(&mut self.plant, value).unwrap();
+        Plant::info().variables[vr(name)]
+            .write(&mut self.plant, value)
+            .unwrap();
         assert_eq!(self.plant.calculate_values(&mut self.log), fmi2::Status::Ok);
     }
 
