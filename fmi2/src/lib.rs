@@ -6,15 +6,14 @@
 //! - [`slave`]: the generic layer behind the 34 exported `fmi2*` functions (state machine,
 //!   logging, FMU state); [`export_fmi2!`] emits the exports for one model type.
 //! - [`description`]: `modelDescription.xml` and `documentation/index.html` from the declaration.
-//! - [`import`]: loading any FMI 2.0 CS binary with libloading (master and device runtime).
 //! - [`testing`]: a counting allocator for the zero-allocation tests of every crate and a
 //!   recording logger for tests that drive an FMU through the C ABI.
 //!
-//! All `unsafe` of the project lives in this crate and in `legsim-fmi3` (FMI 3.0).
+//! All `unsafe` of the export side lives in this crate and in `legsim-fmi3` (FMI 3.0); the
+//! import side's is in `legsim-import`, which reads FMUs of both versions.
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
 pub mod description;
-pub mod import;
 pub mod slave;
 pub mod testing;
 pub mod types;

@@ -1,10 +1,12 @@
 //! The importer against the test FMUs of test-fmus/: load, instantiate, step, log capture,
 //! error reports, FMU state.
 
+use legsim_import::Component;
 use std::sync::Arc;
 
 use fmi2::Status;
-use fmi2::import::{Instance, InstanceOptions, Library, ModelDescription};
+use legsim_import::fmi2::{Instance, Library};
+use legsim_import::{InstanceOptions, ModelDescription};
 use legsim_test_models::{Faulty, FirstOrder, Gain, fault, harness};
 
 fn library(package: &str, lib: &str) -> Arc<Library> {

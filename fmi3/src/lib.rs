@@ -5,14 +5,12 @@
 //! - `export` (feature `export`): the adapter onto rust-fmi's `fmi-export` and
 //!   `export_fmi3!`, used by the cdylibs in `fmu-controller/fmi3` and `fmu-plant/fmi3`. It
 //!   needs libclang at build time (fmi-sys runs bindgen), so it is off by default.
-//! - [`import`]: loading an FMI 3.0 CS binary and its description for a master (`legsim run`),
-//!   against hand-written FMI 3.0 function types (no libclang). With `fmi2`, this crate holds
-//!   the project's FMI boundary code, and so all of its `unsafe`.
+//!
+//! Importing FMI 3.0 FMUs is `legsim-import`'s (its `fmi3` backend).
 
 pub mod description;
 #[cfg(feature = "export")]
 pub mod export;
-pub mod import;
 
 /// The model core, for the expansion of `export_fmi3!` in the cdylib crates.
 #[doc(hidden)]

@@ -1,4 +1,4 @@
-//! `fmi2::import::ModelDescription::parse` on arbitrary UTF-8.
+//! `legsim_import::ModelDescription::parse` on arbitrary UTF-8.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 

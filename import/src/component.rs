@@ -5,20 +5,66 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use anyhow::{Context, Result, bail};
-use fmi2::Status;
-use fmi2::import::{
-    CallError, ImportError, Instance as Fmi2Instance, InstanceOptions, LogLine, ModelDescription,
-    SavedState,
-};
-use serde::Deserialize;
+use legsim_model::Status;
 
 use crate::archive::Unpacked;
+use crate::description::{ModelDescription, declared_major_version};
+use crate::error::{CallError, ImportError};
+use crate::fmi2::{InstanceOptions, SavedState};
 use crate::fmu::{self, PLATFORM};
-use legsim_fmi3::import as fmi3;
+use crate::log::LogLine;
+use crate::{fmi2, fmi3};
+
+/// The calls a fixed-step co-simulation master makes on one instance, the same for both FMI
+/// versions. The value types follow [`crate::ScalarType`]: Real is FMI 3.0's `Float64`,
+/// Integer its `Int32`, and Booleans are 0/1 integers in both. FMI 3.0 has no
+/// `fmi3SetupExperiment`: its backend keeps the times for `fmi3EnterInitializationMode`.
+///
+/// Every call checks the status the FMU returned and reports a failure as a [`CallError`]
+/// naming the standard's function (`fmi2GetReal`, `fmi3GetFloat64`, ...).
+pub trait Component {
+    /// The instance name given at instantiation.
+    fn name(&self) -> &str;
+    /// The instance's recent log lines, oldest first.
+    fn recent_log(&self) -> Vec<LogLine>;
+    /// The experiment's start and (optional) stop time.
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError>;
+    /// Enter initialization mode.
+    fn enter_initialization_mode(&mut self) -> Result<(), CallError>;
+    /// Exit initialization mode.
+    fn exit_initialization_mode(&mut self) -> Result<(), CallError>;
+    /// End the simulation (the instance is freed on drop).
+    fn terminate(&mut self) -> Result<(), CallError>;
+    /// Reads Real (`Float64`) variables by value reference.
+    fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError>;
+    /// Writes Real (`Float64`) variables by value reference.
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CallError>;
+    /// Reads Integer (`Int32`) variables by value reference.
+    fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), CallError>;
+    /// Writes Integer (`Int32`) variables by value reference.
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CallError>;
+    /// Reads Boolean variables as 0/1.
+    fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), CallError>;
+    /// Writes Boolean variables (non-zero is true).
+    fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CallError>;
+    /// Reads String variables, each of `values` cleared and refilled in place.
+    fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), CallError>;
+    /// Writes String variables; a text with a NUL byte is refused before the call.
+    fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), CallError>;
+    /// One communication step from `time` by `step`; Discard is an error.
+    fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
+    /// [`Component::do_step`] that returns `Ok(Status::Discard)` instead of an error, for a
+    /// master that retries the step. Backends that cannot report Discard usefully keep
+    /// `do_step`'s behaviour (the default).
+    fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
+        self.do_step(time, step)
+    }
+}
 
 /// An opened FMU of either version.
 pub struct Fmu {
-    /// For FMI 3.0 read into the FMI 2.0 shape (see [`fmi3::parse_description`]).
+    /// The modelDescription.xml, read and checked (FMI 3.0 in the same shape, see
+    /// [`ModelDescription::parse_fmi3`]).
     pub description: ModelDescription,
     kind: Kind,
 }
@@ -32,21 +78,12 @@ enum Kind {
     },
 }
 
-#[derive(Deserialize)]
-struct Version {
-    #[serde(rename = "@fmiVersion")]
-    fmi_version: String,
-}
-
 impl Fmu {
     /// Opens an `.fmu` archive or an unpacked FMU directory of FMI 2.0 or 3.0.
     pub fn open(path: &Path) -> Result<Fmu> {
         let (root, unpacked) = fmu::unpack_root(path)?;
         let xml = fmu::read_description(path, &root)?;
-        // Anything but a readable fmiVersion 3.x goes the FMI 2.0 way (and gets its messages).
-        let is_fmi3 =
-            quick_xml::de::from_str::<Version>(&xml).is_ok_and(|v| v.fmi_version.starts_with("3."));
-        if !is_fmi3 {
+        if declared_major_version(&xml) != 3 {
             let fmu = fmu::Fmu::from_parts(path, root, unpacked, &xml)?;
             return Ok(Fmu {
                 description: fmu.description.clone(),
@@ -54,7 +91,7 @@ impl Fmu {
             });
         }
         let description =
-            fmi3::parse_description(&xml).with_context(|| path.display().to_string())?;
+            ModelDescription::parse_fmi3(&xml).with_context(|| path.display().to_string())?;
         let library = load_fmi3(&root, &description).with_context(|| path.display().to_string())?;
         Ok(Fmu {
             description,
@@ -126,21 +163,21 @@ fn load_fmi3(root: &Path, description: &ModelDescription) -> Result<fmi3::Librar
     Ok(fmi3::Library::load(&binary)?)
 }
 
-/// One instance of either version.
+/// One instance of either version: the master's component, [`Component`] by static dispatch
+/// (no virtual call in the step loop).
 pub enum Instance {
-    /// An FMI 2.0 instance (`fmi2::import`).
-    Fmi2(fmi2::import::Instance),
-    /// An FMI 3.0 instance (`legsim_fmi3::import`).
+    /// An FMI 2.0 instance.
+    Fmi2(fmi2::Instance),
+    /// An FMI 3.0 instance.
     Fmi3(fmi3::Instance),
 }
 
 macro_rules! delegate {
     ($(fn $name:ident(&mut self $(, $arg:ident: $t:ty)*) -> $ret:ty;)*) => {
         $(
-            #[doc = concat!("`", stringify!($name), "` of the instance's FMI version.")]
             // Across the crate boundary (the master's loop calls these every step).
             #[inline]
-            pub fn $name(&mut self $(, $arg: $t)*) -> $ret {
+            fn $name(&mut self $(, $arg: $t)*) -> $ret {
                 match self {
                     Instance::Fmi2(i) => i.$name($($arg),*),
                     Instance::Fmi3(i) => i.$name($($arg),*),
@@ -150,7 +187,7 @@ macro_rules! delegate {
     };
 }
 
-impl Instance {
+impl Component for Instance {
     delegate! {
         fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError>;
         fn enter_initialization_mode(&mut self) -> Result<(), CallError>;
@@ -165,27 +202,28 @@ impl Instance {
         fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), CallError>;
         fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), CallError>;
         fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
+        fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
     }
 
-    /// The instance name given at instantiation.
-    pub fn name(&self) -> &str {
+    fn name(&self) -> &str {
         match self {
             Instance::Fmi2(i) => i.name(),
             Instance::Fmi3(i) => i.name(),
         }
     }
 
-    /// The instance's recent log lines, oldest first.
-    pub fn recent_log(&self) -> Vec<LogLine> {
+    fn recent_log(&self) -> Vec<LogLine> {
         match self {
             Instance::Fmi2(i) => i.recent_log(),
             Instance::Fmi3(i) => i.recent_log(),
         }
     }
+}
 
+impl Instance {
     /// The FMI 2.0 instance, or why FMU state calls are refused (the FMI 3.0 importer has no
     /// FMU state support; step control checks this at setup, so this is a second line).
-    fn fmi2_for_state(&mut self, function: &'static str) -> Result<&mut Fmi2Instance, CallError> {
+    fn fmi2_for_state(&mut self, function: &'static str) -> Result<&mut fmi2::Instance, CallError> {
         match self {
             Instance::Fmi2(i) => Ok(i),
             Instance::Fmi3(i) => Err(CallError {
@@ -197,15 +235,6 @@ impl Instance {
                 log: Vec::new(),
                 note: Some("not called: FMI 3.0 components have no FMU state support here".into()),
             }),
-        }
-    }
-
-    /// `fmi2DoStep` that returns `Ok(Status::Discard)` instead of an error (FMI 2.0 only:
-    /// only the step control retries, and it accepts FMI 2.0 components only).
-    pub fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
-        match self {
-            Instance::Fmi2(i) => i.try_do_step(time, step),
-            Instance::Fmi3(i) => i.do_step(time, step),
         }
     }
 

@@ -4,8 +4,10 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use crate::description::ModelDescription;
+use crate::error::ImportError;
+use crate::fmi2::{Instance, InstanceOptions, Library};
 use anyhow::{Context, Result, bail};
-use fmi2::import::{ImportError, Instance, InstanceOptions, Library, ModelDescription};
 
 use crate::archive::{self, Limits, Unpacked};
 

@@ -9,13 +9,15 @@
 //! - [`fmu`]: an FMI 2.0 FMU unpacked, its description read and its binary loaded and checked
 //!   against it (the FMI 2.0 path of [`component`], and the device runtime's FMU).
 //!
-//! The calls themselves go through the backends, where all `unsafe` of the import side lives:
-//! FMI 2.0 through `fmi2::import`, FMI 3.0 through `legsim_fmi3::import` (which reads an FMI 3.0
-//! description into the same [`ModelDescription`]). Their types are re-exported here, so a
-//! tool names one crate:
+//! - [`description`]: the one [`ModelDescription`] of both versions (it carries
+//!   `fmiVersion`), read from FMI 2.0 or FMI 3.0 text;
+//! - [`Component`]: the calls a master makes on an instance, one trait with two backends,
+//!   [`fmi2`] and [`fmi3`], where all `unsafe` of the import side lives; their failures are
+//!   one [`CallError`] (instance, function, time, status in the function's version, recent
+//!   log) and their FMUs' messages go to one log sink per instance ([`log`]).
 //!
 //! ```no_run
-//! use legsim_import::{Fmu, InstanceOptions};
+//! use legsim_import::{Component, Fmu, InstanceOptions};
 //!
 //! # fn main() -> anyhow::Result<()> {
 //! let fmu = Fmu::open(std::path::Path::new("target/fmus/ImpedanceController.fmu"))?;
@@ -27,14 +29,24 @@
 //! # Ok(())
 //! # }
 //! ```
-#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod archive;
 pub mod component;
+pub mod description;
+mod elf;
+pub mod error;
+pub mod fmi2;
+pub mod fmi3;
 pub mod fmu;
+mod loading;
+pub mod log;
 
-pub use component::{Fmu, Instance};
-pub use fmi2::import::{
-    CallError, ImportError, InstanceOptions, LogLine, ModelDescription, ModelVariable, ScalarType,
+pub use component::{Component, Fmu, Instance};
+pub use description::{
+    CoSimulationCapabilities, DefaultExperimentInfo, DependencyKind, ModelDescription,
+    ModelVariable, OutputDependencies, ScalarType,
 };
+pub use error::{CallError, ImportError};
+pub use fmi2::{InstanceOptions, SavedState};
+pub use log::{LOG_CAPACITY, LogLine};

@@ -11,11 +11,12 @@
 //! the values at `t` after all coupling.
 #![warn(missing_docs)]
 
+use legsim_import::Component;
 use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use fmi2::import::InstanceOptions;
+use legsim_import::InstanceOptions;
 
 // FMI 2.0 and FMI 3.0 components alike (dispatch on fmiVersion).
 use crate::component::Instance;

@@ -1,12 +1,14 @@
 //! The controller FMU and parameter application, through the master's importer.
 
+use legsim_import::Component;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::import::{Instance, InstanceOptions, ScalarType};
 use fmi2::{Causality, Variability};
 use legsim_cosim::ssp::{ParameterValue, parse_ssv};
+use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
+use legsim_import::{InstanceOptions, ScalarType};
 
 use crate::mapping::{NameMapping, Resolved};
 
@@ -268,7 +270,7 @@ impl Controller {
     }
 
     /// Sets the sensor values (contract units), converted to the FMU's units.
-    pub fn set_inputs(&mut self, sensors: &[f64; 3]) -> Result<(), fmi2::import::CallError> {
+    pub fn set_inputs(&mut self, sensors: &[f64; 3]) -> Result<(), legsim_import::CallError> {
         for ((s, v), k) in self.scaled.iter_mut().zip(sensors).zip(self.input_scale) {
             *s = v * k;
         }
@@ -276,7 +278,7 @@ impl Controller {
     }
 
     /// Reads the outputs into [`Controller::values`], converted to the contract's units.
-    pub fn read_outputs(&mut self) -> Result<(), fmi2::import::CallError> {
+    pub fn read_outputs(&mut self) -> Result<(), legsim_import::CallError> {
         self.instance.get_real(&self.outputs, &mut self.values)?;
         for (v, k) in self.values.iter_mut().zip(self.output_scale) {
             *v /= k;

@@ -9,7 +9,7 @@ use std::path::Path;
 use anyhow::{Context, Result, anyhow, bail};
 use fmi2::Causality;
 use fmi2::description::units::base_unit;
-use fmi2::import::{ModelDescription, ModelVariable, ScalarType};
+use legsim_import::{ModelDescription, ModelVariable, ScalarType};
 
 /// What the contract says of one name the device uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

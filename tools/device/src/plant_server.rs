@@ -3,6 +3,7 @@
 //! plant by one period for each command that answers its current frame, then sends the next
 //! frame; a `HELLO` or any other sequence number makes it re-send the current frame.
 
+use legsim_import::Component;
 use std::net::{SocketAddr, UdpSocket};
 use std::path::PathBuf;
 use std::sync::atomic::Ordering;

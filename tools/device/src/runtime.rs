@@ -2,6 +2,7 @@
 //! fmi2SetReal -> fmi2GetReal -> safety layer -> command the actuator -> log. Everything is
 //! resolved and allocated before the first period; a period does not allocate.
 
+use legsim_import::Component;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 

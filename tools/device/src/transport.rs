@@ -1,5 +1,6 @@
 //! The hardware abstraction: where sensor frames come from and where torque commands go.
 
+use legsim_import::Component;
 use std::io::ErrorKind;
 use std::net::{SocketAddr, UdpSocket};
 use std::path::Path;
@@ -7,7 +8,7 @@ use std::time::Duration;
 
 use anyhow::{Context, Result, anyhow, bail};
 use fmi2::Causality;
-use fmi2::import::Instance;
+use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
 
 use crate::controller::{ParamAssignment, open_and_initialize, real_vrs};

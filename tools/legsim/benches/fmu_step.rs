@@ -3,12 +3,14 @@
 //! the plant with 1 fmi2SetReal, a 1 ms fmi2DoStep and 3 fmi2GetReal (target <= 5 us).
 //! Needs the packaged FMUs: `legsim fmu --out target/fmus` (or LEGSIM_FMU_DIR).
 
+use legsim_import::Component;
 use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fmi2::import::{Instance, InstanceOptions};
 use legsim_cosim::fmu::Fmu;
+use legsim_import::InstanceOptions;
+use legsim_import::fmi2::Instance;
 
 fn fmu_dir() -> PathBuf {
     std::env::var_os("LEGSIM_FMU_DIR")

@@ -1,12 +1,13 @@
 //! The packaged ImpedanceController.fmu through the C ABI (the importer of the master) gives,
 //! at every communication point, exactly what the controller model gives in-process.
 
+use legsim_import::Component;
 use std::path::PathBuf;
 
-use fmi2::import::InstanceOptions;
 use fmi2::{Model, VecLogger};
 use impedance_controller::{Controller, paper_set, vr};
 use legsim_cosim::fmu::Fmu;
+use legsim_import::InstanceOptions;
 
 /// The packaged FMU of `tests/run` (LEGSIM_FMU_DIR), or one built and packed for this test.
 fn controller_fmu(dir: &std::path::Path) -> PathBuf {
@@ -101,7 +102,7 @@ fn packaged_controller_matches_the_model_bit_for_bit() {
 fn a_wrong_guid_is_refused_by_the_fmu() {
     let tmp = tempfile::tempdir().unwrap();
     let fmu = Fmu::open(&controller_fmu(tmp.path())).unwrap();
-    let inst = fmi2::import::Instance::instantiate(
+    let inst = legsim_import::fmi2::Instance::instantiate(
         fmu.library.clone(),
         "controller",
         "{00000000-0000-0000-0000-000000000000}",

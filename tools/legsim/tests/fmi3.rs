@@ -9,17 +9,17 @@
 use std::path::Path;
 
 use fmi2::description::{DEFAULT_RELEASE, guid, model_description_xml};
-use fmi2::import::{ModelDescription, ScalarType};
 use fmi2::{Causality, Model};
 use impedance_controller::Controller;
 use legsim_cosim::{Coupling, Package, RunOptions};
+use legsim_import::{ModelDescription, ScalarType};
 use legsim_test_models::harness;
 use prosthesis_plant::Plant;
 
 fn same_variables<M: Model>() {
     let v2 = ModelDescription::parse(&model_description_xml::<M>()).expect("FMI 2.0 description");
     let xml3 = legsim_fmi3::description::model_description_xml_for::<M>(&DEFAULT_RELEASE);
-    let v3 = legsim_fmi3::import::parse_description(&xml3).expect("FMI 3.0 description");
+    let v3 = ModelDescription::parse_fmi3(&xml3).expect("FMI 3.0 description");
     assert_eq!(v3.fmi_version, "3.0");
     assert_eq!(v3.guid, guid::<M>(), "instantiationToken = FMI 2.0 GUID");
     assert_eq!(v3.model_name, v2.model_name);
@@ -127,7 +127,7 @@ fn fmi3_instance_refuses_a_wrong_token_by_name() {
     let mut fmu = legsim_cosim::component::Fmu::open(&fmu_path).expect("open FMI 3.0 FMU");
     assert_eq!(fmu.fmi_major_version(), 3);
     fmu.description.guid = "{not-the-token}".into();
-    let error = match fmu.instantiate("c", &fmi2::import::InstanceOptions::default()) {
+    let error = match fmu.instantiate("c", &legsim_import::InstanceOptions::default()) {
         Ok(_) => panic!("instantiated with a wrong token"),
         Err(e) => e.to_string(),
     };

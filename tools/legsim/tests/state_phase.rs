@@ -7,12 +7,14 @@
 //! controllers, the time-based one (in the loop, the paper's controller) and a state-based
 //! one that sees the same samples; a second run puts the state-based controller in the loop.
 
+use legsim_import::Component;
 use std::path::{Path, PathBuf};
 
 use fmi2::Variability;
-use fmi2::import::{Instance, InstanceOptions};
 use impedance_controller::Controller;
 use legsim_cosim::fmu::Fmu;
+use legsim_import::InstanceOptions;
+use legsim_import::fmi2::Instance;
 use prosthesis_plant::Plant;
 
 const H: f64 = 1e-3;

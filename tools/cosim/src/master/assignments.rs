@@ -2,8 +2,9 @@
 //! variables' causality and type, then set before initialization.
 
 use anyhow::{Context, Result, bail};
-use fmi2::import::{ModelDescription, ModelVariable};
 use fmi2::{Causality, Variability};
+use legsim_import::Component;
+use legsim_import::{ModelDescription, ModelVariable};
 
 use super::RunOptions;
 use super::buffers::{Kind, kind_of};

@@ -2,7 +2,8 @@
 //! with one batched call per type.
 
 use anyhow::Result;
-use fmi2::import::{CallError, ModelVariable, ScalarType};
+use legsim_import::Component;
+use legsim_import::{CallError, ModelVariable, ScalarType};
 
 use crate::component::Instance;
 use crate::recorder::Cell;

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::import::{ModelDescription, ModelVariable};
+use legsim_import::{ModelDescription, ModelVariable};
 
 use crate::component::Fmu;
 use crate::ssp::Package;

@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result, bail};
 use fmi2::Causality;
-use fmi2::import::CallError;
+use legsim_import::CallError;
 
 use super::Coupling;
 use super::buffers::{Buffers, Kind, Slot, kind_of};

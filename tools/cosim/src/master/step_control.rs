@@ -9,11 +9,12 @@
 //! so substeps land exactly on `t + H` and a substep's start time is computed like a point of
 //! a fixed-step run at `H / 2^k`, never accumulated.
 
+use legsim_import::Component;
 use std::io::Write;
 
 use anyhow::{Context, Result, bail};
 use fmi2::Status;
-use fmi2::import::{ModelDescription, SavedState};
+use legsim_import::{ModelDescription, SavedState};
 
 use super::Plan;
 use super::buffers::Kind;

@@ -1,90 +1,13 @@
-//! Reader for FMI 2.0 `modelDescription.xml` (the parts a co-simulation master uses).
+//! FMI 2.0 `modelDescription.xml` read into [`ModelDescription`].
 
+use legsim_model::{Causality, Variability};
 use serde::Deserialize;
 
-use crate::{Causality, Variability};
-
-use super::error::ImportError;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ScalarType {
-    Real,
-    Integer,
-    Boolean,
-    Enumeration,
-    String,
-}
-
-/// One `<ScalarVariable>`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelVariable {
-    pub name: String,
-    pub value_reference: u32,
-    pub scalar_type: ScalarType,
-    pub causality: Causality,
-    pub variability: Variability,
-    /// The `start` attribute as written (type-specific parsing is the caller's business).
-    pub start: Option<String>,
-    pub unit: Option<String>,
-    pub description: Option<String>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DependencyKind {
-    Dependent,
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-}
-
-/// `<ModelStructure><Outputs><Unknown>`: which variables an output depends on.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OutputDependencies {
-    /// Index into [`ModelDescription::variables`] (0-based; the XML's are 1-based).
-    pub output: usize,
-    /// `None`: the attribute is absent, so the output may depend on every known (the
-    /// standard's conservative default). `Some(empty)`: depends on no input directly.
-    pub dependencies: Option<Vec<usize>>,
-    pub kinds: Option<Vec<DependencyKind>>,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DefaultExperimentInfo {
-    pub start_time: Option<f64>,
-    pub stop_time: Option<f64>,
-    pub tolerance: Option<f64>,
-    pub step_size: Option<f64>,
-}
-
-/// The `<CoSimulation>` element.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CoSimulationCapabilities {
-    pub model_identifier: String,
-    pub needs_execution_tool: bool,
-    pub can_handle_variable_communication_step_size: bool,
-    pub can_interpolate_inputs: bool,
-    pub max_output_derivative_order: u32,
-    pub can_run_asynchronuously: bool,
-    pub can_be_instantiated_only_once_per_process: bool,
-    pub can_not_use_memory_management_functions: bool,
-    pub can_get_and_set_fmu_state: bool,
-    pub can_serialize_fmu_state: bool,
-    pub provides_directional_derivative: bool,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelDescription {
-    pub fmi_version: String,
-    pub model_name: String,
-    pub guid: String,
-    pub description: Option<String>,
-    pub generation_tool: Option<String>,
-    pub co_simulation: Option<CoSimulationCapabilities>,
-    pub default_experiment: Option<DefaultExperimentInfo>,
-    pub variables: Vec<ModelVariable>,
-    pub outputs: Vec<OutputDependencies>,
-}
+use super::{
+    CoSimulationCapabilities, DefaultExperimentInfo, DependencyKind, ModelDescription,
+    ModelVariable, OutputDependencies, ScalarType,
+};
+use crate::error::ImportError;
 
 #[derive(Deserialize)]
 struct RawDescription {
@@ -351,7 +274,7 @@ fn convert_co_simulation(raw: RawCoSimulation) -> CoSimulationCapabilities {
 }
 
 impl ModelDescription {
-    /// Parses the text of a `modelDescription.xml`.
+    /// Parses the text of an FMI 2.0 `modelDescription.xml`.
     pub fn parse(xml: &str) -> Result<ModelDescription, ImportError> {
         let raw: RawDescription =
             quick_xml::de::from_str(xml).map_err(|e| invalid(format!("not readable: {e}")))?;
@@ -386,47 +309,5 @@ impl ModelDescription {
             variables,
             outputs,
         })
-    }
-
-    /// The variable called `name`.
-    pub fn variable(&self, name: &str) -> Option<&ModelVariable> {
-        self.variables.iter().find(|v| v.name == name)
-    }
-
-    /// Index of the variable called `name` in [`ModelDescription::variables`].
-    pub fn variable_index(&self, name: &str) -> Option<usize> {
-        self.variables.iter().position(|v| v.name == name)
-    }
-
-    /// The modelIdentifier of the Co-Simulation interface; an error for ME-only FMUs.
-    pub fn co_simulation_identifier(&self) -> Result<&str, ImportError> {
-        self.co_simulation
-            .as_ref()
-            .map(|c| c.model_identifier.as_str())
-            .ok_or_else(|| invalid(format!("{} has no CoSimulation interface", self.model_name)))
-    }
-
-    /// The inputs that output `output` (variable index) depends on *directly*. Without a
-    /// ModelStructure entry or `dependencies` attribute this is every input (conservative).
-    pub fn direct_input_dependencies(&self, output: usize) -> Vec<usize> {
-        let all_inputs = || {
-            self.variables
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| v.causality == Causality::Input)
-                .map(|(i, _)| i)
-                .collect::<Vec<_>>()
-        };
-        match self.outputs.iter().find(|o| o.output == output) {
-            Some(OutputDependencies {
-                dependencies: Some(deps),
-                ..
-            }) => deps
-                .iter()
-                .copied()
-                .filter(|&i| self.variables[i].causality == Causality::Input)
-                .collect(),
-            _ => all_inputs(),
-        }
     }
 }

@@ -5,15 +5,18 @@ use std::path::Path;
 use std::ptr::NonNull;
 use std::sync::Arc;
 
-use crate::Status;
-use crate::types::{
+use ::fmi2::types::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False, fmi2String, fmi2True, fmi2Type,
     fmi2ValueReference,
 };
 
-use super::error::{CallError, ImportError};
-use super::library::{Library, null_state, status_from_raw};
-use super::logger::{LogLine, LogSink, logger_callback, sink_as_environment};
+use legsim_model::Status;
+
+use super::callback::logger_callback;
+use super::library::{Library, null_state};
+use crate::component::Component;
+use crate::error::{CallError, ImportError};
+use crate::log::{LogLine, LogSink, status_from_raw};
 
 unsafe extern "C" {
     fn calloc(n: usize, size: usize) -> *mut c_void;
@@ -112,7 +115,7 @@ impl Instance {
             },
             sink: LogSink::new(options.echo_log),
         });
-        environment.callbacks.componentEnvironment = sink_as_environment(&environment.sink);
+        environment.callbacks.componentEnvironment = environment.sink.as_environment();
         let c_name = c_string("instance name", name)?;
         let c_guid = c_string("GUID", guid)?;
         let c_resources = resources.map(|r| c_string("resource location", &file_uri(r)));
@@ -159,18 +162,9 @@ impl Instance {
         })
     }
 
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-
     /// The simulation time of the last communication point the master reached.
     pub fn time(&self) -> f64 {
         self.time
-    }
-
-    /// The instance's recent log lines, oldest first.
-    pub fn recent_log(&self) -> Vec<LogLine> {
-        self.environment.sink.recent()
     }
 
     fn raw(&self) -> fmi2Component {
@@ -255,28 +249,6 @@ impl Instance {
         self.check("fmi2SetDebugLogging", raw, true).map(|_| ())
     }
 
-    /// `fmi2SetupExperiment` (no tolerance).
-    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
-        self.ensure_alive("fmi2SetupExperiment")?;
-        self.time = start;
-        let (defined, stop) = match stop {
-            Some(s) => (fmi2True, s),
-            None => (fmi2False, 0.0),
-        };
-        // SAFETY: plain values; the component is live.
-        let raw = unsafe {
-            (self.library.functions.setup_experiment)(
-                self.raw(),
-                fmi2False,
-                0.0,
-                start,
-                defined,
-                stop,
-            )
-        };
-        self.check("fmi2SetupExperiment", raw, true).map(|_| ())
-    }
-
     fn call_simple(
         &mut self,
         function: &'static str,
@@ -288,21 +260,7 @@ impl Instance {
         self.check(function, raw, true).map(|_| ())
     }
 
-    pub fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
-        let f = self.library.functions.enter_initialization_mode;
-        self.call_simple("fmi2EnterInitializationMode", f)
-    }
-
-    pub fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
-        let f = self.library.functions.exit_initialization_mode;
-        self.call_simple("fmi2ExitInitializationMode", f)
-    }
-
-    pub fn terminate(&mut self) -> Result<(), CallError> {
-        let f = self.library.functions.terminate;
-        self.call_simple("fmi2Terminate", f)
-    }
-
+    /// `fmi2Reset`: back to the state after instantiation.
     pub fn reset(&mut self) -> Result<(), CallError> {
         let f = self.library.functions.reset;
         self.call_simple("fmi2Reset", f)
@@ -335,61 +293,6 @@ impl Instance {
                 "not called: {vrs} value references but {values} values"
             )),
         }
-    }
-
-    pub fn get_real(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &mut [f64],
-    ) -> Result<(), CallError> {
-        let f = self.library.functions.get_real;
-        self.get_values("fmi2GetReal", f, vrs, values)
-    }
-
-    pub fn set_real(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &[f64],
-    ) -> Result<(), CallError> {
-        let f = self.library.functions.set_real;
-        self.set_values("fmi2SetReal", f, vrs, values)
-    }
-
-    pub fn get_integer(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &mut [i32],
-    ) -> Result<(), CallError> {
-        let f = self.library.functions.get_integer;
-        self.get_values("fmi2GetInteger", f, vrs, values)
-    }
-
-    pub fn set_integer(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &[i32],
-    ) -> Result<(), CallError> {
-        let f = self.library.functions.set_integer;
-        self.set_values("fmi2SetInteger", f, vrs, values)
-    }
-
-    /// `fmi2GetBoolean`; values are fmi2Boolean (0 false, non-zero true).
-    pub fn get_boolean(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &mut [i32],
-    ) -> Result<(), CallError> {
-        let f = self.library.functions.get_boolean;
-        self.get_values("fmi2GetBoolean", f, vrs, values)
-    }
-
-    pub fn set_boolean(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &[i32],
-    ) -> Result<(), CallError> {
-        let f = self.library.functions.set_boolean;
-        self.set_values("fmi2SetBoolean", f, vrs, values)
     }
 
     /// One fmi2Get{Real,Integer,Boolean} call: `T` is the C value type of `get`.
@@ -429,82 +332,6 @@ impl Instance {
         self.check(function, raw, true).map(|_| ())
     }
 
-    /// `fmi2GetString` into `values`: each is cleared and refilled, keeping its capacity (so
-    /// reading into the same Strings again allocates only for a longer text). Text that is not
-    /// UTF-8 is read with U+FFFD in place of the bad bytes; a null pointer is an error.
-    pub fn get_string(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &mut [String],
-    ) -> Result<(), CallError> {
-        const F: &str = "fmi2GetString";
-        let get = self.string_function(F, self.library.functions.get_string)?;
-        self.check_lengths(F, vrs.len(), values.len())?;
-        self.string_pointers.clear();
-        self.string_pointers.resize(vrs.len(), std::ptr::null());
-        // SAFETY: both arrays have `vrs.len()` elements; `get` is the binary's fmi2GetString.
-        let raw = unsafe {
-            get(
-                self.raw(),
-                vrs.as_ptr(),
-                vrs.len(),
-                self.string_pointers.as_mut_ptr(),
-            )
-        };
-        self.check(F, raw, true)?;
-        for (value, &p) in values.iter_mut().zip(&self.string_pointers) {
-            if p.is_null() {
-                return Err(self.bad_call(F, "the FMU returned a null string".into()));
-            }
-            // SAFETY: non-null; FMI 2.0 (2.1.7) guarantees a NUL-terminated string valid until
-            // the next call on this instance, and it is copied before any other call.
-            let text = unsafe { CStr::from_ptr(p) }.to_string_lossy();
-            value.clear();
-            value.push_str(&text);
-        }
-        Ok(())
-    }
-
-    /// `fmi2SetString`: the texts are copied NUL-terminated into a buffer of the instance
-    /// (reused). A text with a NUL byte is refused before the call (C would cut it there).
-    pub fn set_string(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        values: &[String],
-    ) -> Result<(), CallError> {
-        const F: &str = "fmi2SetString";
-        let set = self.string_function(F, self.library.functions.set_string)?;
-        self.check_lengths(F, vrs.len(), values.len())?;
-        if let Some(i) = values.iter().position(|v| v.contains('\0')) {
-            let note = format!("not called: the text for vr {} contains a NUL byte", vrs[i]);
-            return Err(self.bad_call(F, note));
-        }
-        self.string_bytes.clear();
-        for v in values {
-            self.string_bytes.extend_from_slice(v.as_bytes());
-            self.string_bytes.push(0);
-        }
-        // Pointers only once every text is in place (the buffer may move while it grows).
-        self.string_pointers.clear();
-        let mut offset = 0;
-        for v in values {
-            self.string_pointers
-                .push(self.string_bytes[offset..].as_ptr().cast());
-            offset += v.len() + 1;
-        }
-        // SAFETY: `vrs.len()` value references and as many pointers to NUL-terminated texts in
-        // `string_bytes`, unchanged during the call; `set` is the binary's fmi2SetString.
-        let raw = unsafe {
-            set(
-                self.raw(),
-                vrs.as_ptr(),
-                vrs.len(),
-                self.string_pointers.as_ptr(),
-            )
-        };
-        self.check(F, raw, true).map(|_| ())
-    }
-
     /// The String function `f`, or the error for an FMU that does not export it.
     fn string_function<T>(&self, function: &'static str, f: Option<T>) -> Result<T, CallError> {
         self.ensure_alive(function)?;
@@ -523,17 +350,6 @@ impl Instance {
             log: self.recent_log(),
             note: Some(note),
         }
-    }
-
-    /// `fmi2DoStep` from `time` by `step`; `fmi2Discard` is an error here (a fixed-step master
-    /// cannot retry). See [`Instance::try_do_step`] to accept it.
-    pub fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
-        self.do_step_checked(time, step, true)
-    }
-
-    /// `fmi2DoStep`, returning `Ok(Status::Discard)` when the FMU discards the step.
-    pub fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
-        self.do_step_checked(time, step, false)
     }
 
     fn do_step_checked(
@@ -652,6 +468,184 @@ impl Instance {
         // SAFETY: the state was produced by this instance and is freed exactly once.
         let raw = unsafe { f(self.raw(), &mut state) };
         self.check("fmi2FreeFMUstate", raw, true).map(|_| ())
+    }
+}
+
+impl Component for Instance {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The instance's recent log lines, oldest first.
+    fn recent_log(&self) -> Vec<LogLine> {
+        self.environment.sink.recent()
+    }
+
+    /// `fmi2SetupExperiment` (no tolerance).
+    fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
+        self.ensure_alive("fmi2SetupExperiment")?;
+        self.time = start;
+        let (defined, stop) = match stop {
+            Some(s) => (fmi2True, s),
+            None => (fmi2False, 0.0),
+        };
+        // SAFETY: plain values; the component is live.
+        let raw = unsafe {
+            (self.library.functions.setup_experiment)(
+                self.raw(),
+                fmi2False,
+                0.0,
+                start,
+                defined,
+                stop,
+            )
+        };
+        self.check("fmi2SetupExperiment", raw, true).map(|_| ())
+    }
+
+    fn enter_initialization_mode(&mut self) -> Result<(), CallError> {
+        let f = self.library.functions.enter_initialization_mode;
+        self.call_simple("fmi2EnterInitializationMode", f)
+    }
+
+    fn exit_initialization_mode(&mut self) -> Result<(), CallError> {
+        let f = self.library.functions.exit_initialization_mode;
+        self.call_simple("fmi2ExitInitializationMode", f)
+    }
+
+    fn terminate(&mut self) -> Result<(), CallError> {
+        let f = self.library.functions.terminate;
+        self.call_simple("fmi2Terminate", f)
+    }
+
+    fn get_real(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &mut [f64],
+    ) -> Result<(), CallError> {
+        let f = self.library.functions.get_real;
+        self.get_values("fmi2GetReal", f, vrs, values)
+    }
+
+    fn set_real(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Result<(), CallError> {
+        let f = self.library.functions.set_real;
+        self.set_values("fmi2SetReal", f, vrs, values)
+    }
+
+    fn get_integer(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &mut [i32],
+    ) -> Result<(), CallError> {
+        let f = self.library.functions.get_integer;
+        self.get_values("fmi2GetInteger", f, vrs, values)
+    }
+
+    fn set_integer(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> Result<(), CallError> {
+        let f = self.library.functions.set_integer;
+        self.set_values("fmi2SetInteger", f, vrs, values)
+    }
+
+    /// `fmi2GetBoolean`; values are fmi2Boolean (0 false, non-zero true).
+    fn get_boolean(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &mut [i32],
+    ) -> Result<(), CallError> {
+        let f = self.library.functions.get_boolean;
+        self.get_values("fmi2GetBoolean", f, vrs, values)
+    }
+
+    fn set_boolean(&mut self, vrs: &[fmi2ValueReference], values: &[i32]) -> Result<(), CallError> {
+        let f = self.library.functions.set_boolean;
+        self.set_values("fmi2SetBoolean", f, vrs, values)
+    }
+
+    /// `fmi2GetString` into `values`: each is cleared and refilled, keeping its capacity (so
+    /// reading into the same Strings again allocates only for a longer text). Text that is not
+    /// UTF-8 is read with U+FFFD in place of the bad bytes; a null pointer is an error.
+    fn get_string(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &mut [String],
+    ) -> Result<(), CallError> {
+        const F: &str = "fmi2GetString";
+        let get = self.string_function(F, self.library.functions.get_string)?;
+        self.check_lengths(F, vrs.len(), values.len())?;
+        self.string_pointers.clear();
+        self.string_pointers.resize(vrs.len(), std::ptr::null());
+        // SAFETY: both arrays have `vrs.len()` elements; `get` is the binary's fmi2GetString.
+        let raw = unsafe {
+            get(
+                self.raw(),
+                vrs.as_ptr(),
+                vrs.len(),
+                self.string_pointers.as_mut_ptr(),
+            )
+        };
+        self.check(F, raw, true)?;
+        for (value, &p) in values.iter_mut().zip(&self.string_pointers) {
+            if p.is_null() {
+                return Err(self.bad_call(F, "the FMU returned a null string".into()));
+            }
+            // SAFETY: non-null; FMI 2.0 (2.1.7) guarantees a NUL-terminated string valid until
+            // the next call on this instance, and it is copied before any other call.
+            let text = unsafe { CStr::from_ptr(p) }.to_string_lossy();
+            value.clear();
+            value.push_str(&text);
+        }
+        Ok(())
+    }
+
+    /// `fmi2SetString`: the texts are copied NUL-terminated into a buffer of the instance
+    /// (reused). A text with a NUL byte is refused before the call (C would cut it there).
+    fn set_string(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &[String],
+    ) -> Result<(), CallError> {
+        const F: &str = "fmi2SetString";
+        let set = self.string_function(F, self.library.functions.set_string)?;
+        self.check_lengths(F, vrs.len(), values.len())?;
+        if let Some(i) = values.iter().position(|v| v.contains('\0')) {
+            let note = format!("not called: the text for vr {} contains a NUL byte", vrs[i]);
+            return Err(self.bad_call(F, note));
+        }
+        self.string_bytes.clear();
+        for v in values {
+            self.string_bytes.extend_from_slice(v.as_bytes());
+            self.string_bytes.push(0);
+        }
+        // Pointers only once every text is in place (the buffer may move while it grows).
+        self.string_pointers.clear();
+        let mut offset = 0;
+        for v in values {
+            self.string_pointers
+                .push(self.string_bytes[offset..].as_ptr().cast());
+            offset += v.len() + 1;
+        }
+        // SAFETY: `vrs.len()` value references and as many pointers to NUL-terminated texts in
+        // `string_bytes`, unchanged during the call; `set` is the binary's fmi2SetString.
+        let raw = unsafe {
+            set(
+                self.raw(),
+                vrs.as_ptr(),
+                vrs.len(),
+                self.string_pointers.as_ptr(),
+            )
+        };
+        self.check(F, raw, true).map(|_| ())
+    }
+
+    /// `fmi2DoStep` from `time` by `step`; `fmi2Discard` is an error here (a fixed-step master
+    /// cannot retry). See [`Instance::try_do_step`] to accept it.
+    fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
+        self.do_step_checked(time, step, true)
+    }
+
+    /// `fmi2DoStep`, returning `Ok(Status::Discard)` when the FMU discards the step.
+    fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
+        self.do_step_checked(time, step, false)
     }
 }
 

@@ -3,13 +3,13 @@
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::path::{Path, PathBuf};
 
-use crate::Status;
-use crate::types::{
+use ::fmi2::types::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real,
     fmi2String, fmi2ValueReference,
 };
 
-use super::error::ImportError;
+use crate::error::ImportError;
+use crate::loading::{optional_symbol, symbol};
 
 // The status is declared as `c_int` rather than the `fmi2Status` enum so that a misbehaving
 // binary returning an out-of-range value cannot produce an invalid Rust enum.
@@ -108,49 +108,6 @@ impl std::fmt::Debug for Library {
     }
 }
 
-pub(super) fn status_from_raw(raw: c_int) -> Option<Status> {
-    match raw {
-        0 => Some(Status::Ok),
-        1 => Some(Status::Warning),
-        2 => Some(Status::Discard),
-        3 => Some(Status::Error),
-        4 => Some(Status::Fatal),
-        _ => None,
-    }
-}
-
-/// Resolves one symbol as a function pointer of type `T`; a missing one is
-/// [`ImportError::MissingSymbol`]. Also the FMI 3.0 importer's (legsim-cosim).
-///
-/// # Safety
-/// `T` must be the correct `extern "C"` function pointer type for `name` in the standard the
-/// binary implements, and the pointer may be used only while `library` stays loaded.
-pub unsafe fn symbol<T: Copy>(
-    library: &libloading::Library,
-    path: &Path,
-    name: &'static str,
-) -> Result<T, ImportError> {
-    // SAFETY: the caller guarantees the type; the pointer is copied out and used only while
-    // `library` stays loaded (it lives in the same `Library`).
-    unsafe { library.get::<T>(name.as_bytes()) }
-        .map(|s| *s)
-        .map_err(|_| ImportError::MissingSymbol {
-            path: path.to_path_buf(),
-            symbol: name,
-        })
-}
-
-/// Resolves an optional symbol: `None` when absent.
-///
-/// # Safety
-/// As for [`symbol`].
-unsafe fn optional_symbol<T: Copy>(library: &libloading::Library, name: &'static str) -> Option<T> {
-    // SAFETY: as for `symbol`.
-    unsafe { library.get::<T>(name.as_bytes()) }
-        .ok()
-        .map(|s| *s)
-}
-
 fn resolve(library: &libloading::Library, path: &Path) -> Result<Functions, ImportError> {
     // SAFETY: every type below is the standard's signature of that function (fmi2FunctionTypes.h),
     // with fmi2Status as its C int representation.
@@ -198,20 +155,7 @@ impl Library {
     /// Loads the binary at `path`, resolves the functions and checks that it reports FMI
     /// version "2.0" and types platform "default".
     pub fn load(path: &Path) -> Result<Library, ImportError> {
-        // A truncated or foreign library is refused with a message before dlopen maps it.
-        if let Some(problem) = super::elf::problem(path) {
-            return Err(ImportError::Binary {
-                path: path.to_path_buf(),
-                problem,
-            });
-        }
-        // SAFETY: loading runs the library's initialisers; an FMU binary is trusted code by the
-        // nature of co-simulation (the master executes it anyway).
-        let library =
-            unsafe { libloading::Library::new(path) }.map_err(|source| ImportError::Load {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        let library = crate::loading::open(path)?;
         let functions = resolve(&library, path)?;
         let lib = Library {
             path: path.to_path_buf(),
@@ -224,21 +168,21 @@ impl Library {
 
     fn check_version(&self) -> Result<(), ImportError> {
         let version = self.version();
-        if version != crate::types::FMI2_VERSION {
+        if version != ::fmi2::types::FMI2_VERSION {
             return Err(ImportError::Version {
                 path: self.path.clone(),
                 function: "fmi2GetVersion",
                 found: version,
-                expected: crate::types::FMI2_VERSION.into(),
+                expected: ::fmi2::types::FMI2_VERSION.into(),
             });
         }
         let platform = static_text(self.functions.get_types_platform);
-        if platform != crate::types::FMI2_TYPES_PLATFORM {
+        if platform != ::fmi2::types::FMI2_TYPES_PLATFORM {
             return Err(ImportError::Version {
                 path: self.path.clone(),
                 function: "fmi2GetTypesPlatform",
                 found: platform,
-                expected: crate::types::FMI2_TYPES_PLATFORM.into(),
+                expected: ::fmi2::types::FMI2_TYPES_PLATFORM.into(),
             });
         }
         Ok(())
@@ -249,6 +193,7 @@ impl Library {
         static_text(self.functions.get_version)
     }
 
+    /// The path the binary was loaded from.
     pub fn path(&self) -> &Path {
         &self.path
     }

@@ -3,21 +3,25 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use crate::Status;
+use legsim_model::Status;
 
-use super::logger::LogLine;
+use crate::log::LogLine;
 
-/// A failed `fmi2*` call: which instance, which function, when, what it returned, and what the
-/// FMU logged just before.
+/// A failed call of either FMI version: which instance, which function (`fmi2DoStep`,
+/// `fmi3DoStep`, ...), when, what it returned, and what the FMU logged just before.
 #[derive(Debug, Clone)]
 pub struct CallError {
+    /// The instance name given at instantiation.
     pub instance: String,
+    /// The standard's name of the function called; its prefix also gives the version in which
+    /// the status is spelled (`fmi2Error`, `fmi3Error`).
     pub function: &'static str,
     /// The simulation time of the call (the current communication point for `fmi2DoStep`).
     pub time: f64,
     /// The status; `None` when the FMU returned a value outside the standard's enumeration
     /// (kept in `raw_status`) or a null pointer.
     pub status: Option<Status>,
+    /// The status as the FMU returned it (`-1` when the importer refused the call itself).
     pub raw_status: i32,
     /// The instance's most recent log lines, oldest first.
     pub log: Vec<LogLine>,
@@ -25,16 +29,23 @@ pub struct CallError {
     pub note: Option<String>,
 }
 
-/// The standard's spelling of a status, for messages.
-pub fn status_name(status: Option<Status>, raw: i32) -> String {
-    match status {
-        Some(Status::Ok) => "fmi2OK".into(),
-        Some(Status::Warning) => "fmi2Warning".into(),
-        Some(Status::Discard) => "fmi2Discard".into(),
-        Some(Status::Error) => "fmi2Error".into(),
-        Some(Status::Fatal) => "fmi2Fatal".into(),
-        None => format!("invalid status {raw}"),
-    }
+/// The standard's spelling of a status in the version of `function` (`fmi3*` functions
+/// return `fmi3OK`, ..., every other `fmi2OK`, ...), for messages.
+pub fn status_name(function: &str, status: Option<Status>, raw: i32) -> String {
+    let prefix = if function.starts_with("fmi3") {
+        "fmi3"
+    } else {
+        "fmi2"
+    };
+    let name = match status {
+        Some(Status::Ok) => "OK",
+        Some(Status::Warning) => "Warning",
+        Some(Status::Discard) => "Discard",
+        Some(Status::Error) => "Error",
+        Some(Status::Fatal) => "Fatal",
+        None => return format!("invalid status {raw}"),
+    };
+    format!("{prefix}{name}")
 }
 
 impl fmt::Display for CallError {
@@ -45,7 +56,7 @@ impl fmt::Display for CallError {
             self.instance,
             self.function,
             self.time,
-            status_name(self.status, self.raw_status)
+            status_name(self.function, self.status, self.raw_status)
         )?;
         if let Some(note) = &self.note {
             write!(f, " ({note})")?;
@@ -64,11 +75,15 @@ impl fmt::Display for CallError {
 
 impl std::error::Error for CallError {}
 
+/// Why an FMU could not be opened, loaded or instantiated.
 #[derive(Debug, thiserror::Error)]
 pub enum ImportError {
+    /// `dlopen` refused the binary.
     #[error("cannot load FMU binary {path}: {source}")]
     Load {
+        /// The binary.
         path: PathBuf,
+        /// libloading's error.
         #[source]
         source: libloading::Error,
     },
@@ -76,20 +91,39 @@ pub enum ImportError {
     /// `dlopen`: ELF header, type, machine, and that its tables and segments are inside the
     /// file).
     #[error("cannot load FMU binary {path}: {problem}")]
-    Binary { path: PathBuf, problem: String },
+    Binary {
+        /// The binary.
+        path: PathBuf,
+        /// What is wrong with it.
+        problem: String,
+    },
+    /// A function the standard requires is not exported.
     #[error("FMU binary {path} does not export {symbol}")]
-    MissingSymbol { path: PathBuf, symbol: &'static str },
+    MissingSymbol {
+        /// The binary.
+        path: PathBuf,
+        /// The function's name.
+        symbol: &'static str,
+    },
+    /// `fmi2GetVersion`, `fmi2GetTypesPlatform` or `fmi3GetVersion` reported another version.
     #[error("FMU binary {path}: {function} returned {found:?}, expected {expected:?}")]
     Version {
+        /// The binary.
         path: PathBuf,
+        /// The function asked.
         function: &'static str,
+        /// What it returned.
         found: String,
+        /// What this importer needs.
         expected: String,
     },
+    /// A call failed (instantiation, for example).
     #[error(transparent)]
     Call(#[from] CallError),
+    /// The modelDescription.xml cannot be read or is inconsistent.
     #[error("modelDescription.xml: {0}")]
     Description(String),
+    /// An argument the importer refuses before calling the FMU (a NUL byte in a name, ...).
     #[error("{0}")]
     Invalid(String),
 }

@@ -1,12 +1,12 @@
-//! The importer: loads any FMI 2.0 Co-Simulation binary with `libloading` and wraps it safely.
+//! The FMI 2.0 backend: any FMI 2.0 Co-Simulation binary loaded with libloading and wrapped
+//! safely, behind the same [`crate::Component`] calls as FMI 3.0.
 //!
-//! - [`Library`]: the loaded shared library and the table of `fmi2*` functions a master needs.
+//! - [`Library`]: the loaded shared library and the table of `fmi2*` functions a master needs
+//!   (the FMU-state functions are optional).
 //! - [`Instance`]: one instantiated slave; every call checks its `fmi2Status` and reports a
-//!   failure as a [`CallError`] with instance, function, simulation time, status and the
-//!   instance's recent log lines.
-//! - [`ModelDescription`]: a reader for `modelDescription.xml` (FMI 2.0).
-//!
-//! Besides [`crate::slave`], this is the only module with `unsafe`.
+//!   failure as a [`crate::CallError`] with instance, function, simulation time, status and
+//!   the instance's recent log lines. Beyond [`crate::Component`] it has what only FMI 2.0
+//!   offers here: `fmi2SetDebugLogging`, `fmi2Reset` and the FMU state ([`SavedState`]).
 //!
 //! # The logger callback and C varargs
 //! `fmi2CallbackLogger` is a C variadic function, which stable Rust cannot define. The importer
@@ -18,19 +18,9 @@
 //! (its `%` directives unexpanded, marked with a note), because its arguments cannot be read
 //! safely.
 
-mod description;
-mod elf;
-mod error;
+mod callback;
 mod instance;
 mod library;
-mod logger;
 
-pub use description::{
-    CoSimulationCapabilities, DefaultExperimentInfo, DependencyKind, ModelDescription,
-    ModelVariable, OutputDependencies, ScalarType,
-};
-pub use elf::problem as shared_library_problem;
-pub use error::{CallError, ImportError};
 pub use instance::{Instance, InstanceOptions, SavedState};
-pub use library::{Library, symbol};
-pub use logger::{LOG_CAPACITY, LogLine};
+pub use library::Library;

@@ -1,0 +1,215 @@
+//! The one description of an FMU, of either FMI version: the parts of `modelDescription.xml`
+//! a co-simulation master uses. FMI 2.0 text is read by [`ModelDescription::parse`], FMI 3.0
+//! text by [`ModelDescription::parse_fmi3`], and [`ModelDescription::read`] picks by the
+//! `fmiVersion` attribute. FMI 3.0 is read into the same shape: `guid` holds the
+//! instantiation token, `Float64` is [`ScalarType::Real`] and `Int32` is
+//! [`ScalarType::Integer`], value references are kept as declared.
+
+use anyhow::Context as _;
+use legsim_model::{Causality, Variability};
+use serde::Deserialize;
+
+use crate::error::ImportError;
+
+mod fmi2;
+mod fmi3;
+
+/// The type of a variable, in FMI 2.0's names (FMI 3.0's are mapped onto them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScalarType {
+    /// `Real` (FMI 3.0: `Float64`): `f64`.
+    Real,
+    /// `Integer` (FMI 3.0: `Int32`): `i32`.
+    Integer,
+    /// `Boolean`: 0/1 as `i32` at the [`crate::Component`] calls.
+    Boolean,
+    /// `Enumeration` (FMI 2.0 only): set and read as an Integer.
+    Enumeration,
+    /// `String`.
+    String,
+}
+
+/// One `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelVariable {
+    /// The variable's unique name.
+    pub name: String,
+    /// The handle the calls use.
+    pub value_reference: u32,
+    /// Its type.
+    pub scalar_type: ScalarType,
+    /// Parameter, input, output, local, ...
+    pub causality: Causality,
+    /// When its value may change.
+    pub variability: Variability,
+    /// The `start` attribute as written (type-specific parsing is the caller's business).
+    pub start: Option<String>,
+    /// The `unit` attribute (`N.m`, `rad`, ...), if declared.
+    pub unit: Option<String>,
+    /// The `description` attribute, if declared.
+    pub description: Option<String>,
+}
+
+/// How an output depends on a known (`dependenciesKind`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DependencyKind {
+    /// No particular structure (the general case).
+    Dependent,
+    /// A constant factor.
+    Constant,
+    /// A factor fixed after initialization.
+    Fixed,
+    /// A factor that changes only when a tunable parameter does.
+    Tunable,
+    /// A factor that changes only at events.
+    Discrete,
+}
+
+/// `<ModelStructure><Outputs><Unknown>`: which variables an output depends on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputDependencies {
+    /// Index into [`ModelDescription::variables`] (0-based; the XML's are 1-based).
+    pub output: usize,
+    /// `None`: the attribute is absent, so the output may depend on every known (the
+    /// standard's conservative default). `Some(empty)`: depends on no input directly.
+    pub dependencies: Option<Vec<usize>>,
+    /// The kind of each dependency, if declared (same order as `dependencies`).
+    pub kinds: Option<Vec<DependencyKind>>,
+}
+
+/// The `<DefaultExperiment>` element: what the FMU proposes, each attribute optional.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DefaultExperimentInfo {
+    /// `startTime` (s).
+    pub start_time: Option<f64>,
+    /// `stopTime` (s).
+    pub stop_time: Option<f64>,
+    /// `tolerance` (relative).
+    pub tolerance: Option<f64>,
+    /// `stepSize` (s).
+    pub step_size: Option<f64>,
+}
+
+/// The `<CoSimulation>` element.
+#[derive(Debug, Clone, PartialEq)]
+/// (The attributes keep the standard's names, FMI 2.0's misspelling
+/// `canRunAsynchronuously` included; FMI 3.0 attributes FMI 2.0 lacks are not read.)
+pub struct CoSimulationCapabilities {
+    /// `modelIdentifier`: the binary's file name without extension.
+    pub model_identifier: String,
+    /// `needsExecutionTool`.
+    pub needs_execution_tool: bool,
+    /// `canHandleVariableCommunicationStepSize`.
+    pub can_handle_variable_communication_step_size: bool,
+    /// `canInterpolateInputs` (FMI 2.0).
+    pub can_interpolate_inputs: bool,
+    /// `maxOutputDerivativeOrder` (FMI 2.0).
+    pub max_output_derivative_order: u32,
+    /// `canRunAsynchronuously` (FMI 2.0).
+    pub can_run_asynchronuously: bool,
+    /// `canBeInstantiatedOnlyOncePerProcess`.
+    pub can_be_instantiated_only_once_per_process: bool,
+    /// `canNotUseMemoryManagementFunctions` (FMI 2.0; true for FMI 3.0, which has none).
+    pub can_not_use_memory_management_functions: bool,
+    /// `canGetAndSetFMUstate`.
+    pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate`.
+    pub can_serialize_fmu_state: bool,
+    /// `providesDirectionalDerivative` (FMI 3.0: `providesDirectionalDerivatives`).
+    pub provides_directional_derivative: bool,
+}
+
+/// A `modelDescription.xml` of either version, as a master needs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDescription {
+    /// `fmiVersion` as written (`2.0`, `3.0`).
+    pub fmi_version: String,
+    /// `modelName`.
+    pub model_name: String,
+    /// FMI 2.0's `guid`, or FMI 3.0's `instantiationToken`: what instantiation must pass.
+    pub guid: String,
+    /// `description`, if any.
+    pub description: Option<String>,
+    /// `generationTool`, if any.
+    pub generation_tool: Option<String>,
+    /// The Co-Simulation interface; `None` for a Model Exchange-only FMU.
+    pub co_simulation: Option<CoSimulationCapabilities>,
+    /// The proposed experiment, if any.
+    pub default_experiment: Option<DefaultExperimentInfo>,
+    /// Every scalar variable, in declaration order.
+    pub variables: Vec<ModelVariable>,
+    /// The outputs' declared dependencies (`ModelStructure`).
+    pub outputs: Vec<OutputDependencies>,
+}
+
+/// Only the `fmiVersion` attribute: enough to choose the reader.
+#[derive(Deserialize)]
+struct Version {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: String,
+}
+
+/// The major FMI version the text declares: 3 for a readable `fmiVersion` 3.x, otherwise 2
+/// (so anything else goes the FMI 2.0 way and gets its messages).
+pub fn declared_major_version(xml: &str) -> u32 {
+    let is_fmi3 =
+        quick_xml::de::from_str::<Version>(xml).is_ok_and(|v| v.fmi_version.starts_with("3."));
+    if is_fmi3 { 3 } else { 2 }
+}
+
+impl ModelDescription {
+    /// Reads a `modelDescription.xml` of either version (see [`declared_major_version`]).
+    pub fn read(xml: &str) -> anyhow::Result<ModelDescription> {
+        match declared_major_version(xml) {
+            3 => ModelDescription::parse_fmi3(xml),
+            _ => ModelDescription::parse(xml).context("modelDescription.xml (FMI 2.0)"),
+        }
+    }
+
+    /// The variable called `name`.
+    pub fn variable(&self, name: &str) -> Option<&ModelVariable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// Index of the variable called `name` in [`ModelDescription::variables`].
+    pub fn variable_index(&self, name: &str) -> Option<usize> {
+        self.variables.iter().position(|v| v.name == name)
+    }
+
+    /// The modelIdentifier of the Co-Simulation interface; an error for ME-only FMUs.
+    pub fn co_simulation_identifier(&self) -> Result<&str, ImportError> {
+        self.co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.as_str())
+            .ok_or_else(|| {
+                ImportError::Description(format!(
+                    "{} has no CoSimulation interface",
+                    self.model_name
+                ))
+            })
+    }
+
+    /// The inputs that output `output` (variable index) depends on *directly*. Without a
+    /// ModelStructure entry or `dependencies` attribute this is every input (conservative).
+    pub fn direct_input_dependencies(&self, output: usize) -> Vec<usize> {
+        let all_inputs = || {
+            self.variables
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.causality == Causality::Input)
+                .map(|(i, _)| i)
+                .collect::<Vec<_>>()
+        };
+        match self.outputs.iter().find(|o| o.output == output) {
+            Some(OutputDependencies {
+                dependencies: Some(deps),
+                ..
+            }) => deps
+                .iter()
+                .copied()
+                .filter(|&i| self.variables[i].causality == Causality::Input)
+                .collect(),
+            _ => all_inputs(),
+        }
+    }
+}
