@@ -5,13 +5,14 @@
 //! that the nested cargo never waits for the lock the outer `cargo test` holds.
 
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use fmi2::Model;
+use fmi2::description::DEFAULT_RELEASE;
+use legsim_package::{FmiVersion, FmuContents, write_fmu};
 
 /// The workspace root (this crate lives in `<root>/test-fmus/models`).
 pub fn workspace_root() -> PathBuf {
@@ -66,7 +67,7 @@ pub fn build_cdylib(package: &str, lib_name: &str) -> PathBuf {
 pub fn pack_fmu<M: Model>(binary: &Path, dir: &Path) -> PathBuf {
     let id = M::info().model_identifier;
     let out = dir.join(format!("{id}.fmu"));
-    let xml = fmi2::description::model_description_xml::<M>();
+    let xml = FmiVersion::Fmi2.model_description::<M>(&DEFAULT_RELEASE);
     pack_fmu_with_description(binary, id, &xml, &out);
     out
 }
@@ -74,16 +75,22 @@ pub fn pack_fmu<M: Model>(binary: &Path, dir: &Path) -> PathBuf {
 /// Packs `binary` as model `id` with the given modelDescription.xml at `out` (tests that
 /// need an FMU declaring other capabilities than its generated description).
 pub fn pack_fmu_with_description(binary: &Path, id: &str, xml: &str, out: &Path) {
-    let file = fs::File::create(out).expect("create .fmu");
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default();
-    zip.start_file("modelDescription.xml", options).unwrap();
-    zip.write_all(xml.as_bytes()).unwrap();
-    zip.start_file(format!("binaries/linux64/{id}.so"), options)
-        .unwrap();
-    zip.write_all(&fs::read(binary).expect("read cdylib"))
-        .unwrap();
-    zip.finish().unwrap();
+    write_test_fmu(FmiVersion::Fmi2, binary, id, xml, out);
+}
+
+/// The FMU archive of `binary` as model `id` of FMI `version` at `out`, without
+/// documentation (the packaging's writer, as `legsim fmu` packs the shipped FMUs).
+fn write_test_fmu(version: FmiVersion, binary: &Path, id: &str, xml: &str, out: &Path) {
+    let contents = FmuContents {
+        model_identifier: id,
+        version,
+        model_description: xml.to_owned(),
+        binary: fs::read(binary).expect("read cdylib"),
+        documentation: None,
+    };
+    if let Err(e) = write_fmu(contents, out) {
+        panic!("write {}: {e:#}", out.display());
+    }
 }
 
 /// Each test model: its cargo package, library name and model type.
@@ -111,19 +118,9 @@ pub fn strings_fmu(dir: &Path) -> PathBuf {
 /// shell), `dir/Strings.fmu`.
 pub fn strings3_fmu(dir: &Path) -> PathBuf {
     let so = build_cdylib("legsim-test-fmu-strings3", "legsim_test_fmu_strings3");
-    let xml = legsim_fmi3::description::model_description_xml_for::<crate::Strings>(
-        &fmi2::description::DEFAULT_RELEASE,
-    );
+    let xml = FmiVersion::Fmi3.model_description::<crate::Strings>(&DEFAULT_RELEASE);
     let out = dir.join("Strings.fmu");
-    let file = fs::File::create(&out).expect("create .fmu");
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default();
-    zip.start_file("modelDescription.xml", options).unwrap();
-    zip.write_all(xml.as_bytes()).unwrap();
-    zip.start_file("binaries/x86_64-linux/Strings.so", options)
-        .unwrap();
-    zip.write_all(&fs::read(&so).expect("read cdylib")).unwrap();
-    zip.finish().unwrap();
+    write_test_fmu(FmiVersion::Fmi3, &so, "Strings", &xml, &out);
     out
 }
 

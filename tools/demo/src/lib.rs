@@ -27,6 +27,7 @@ pub mod beyond;
 pub mod export;
 pub mod findings;
 pub mod opensim;
+pub mod pack;
 pub mod plant_params;
 pub mod plot;
 pub mod report;

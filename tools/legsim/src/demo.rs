@@ -4,8 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
-use legsim_demo::{DemoOptions, Results};
+use anyhow::Result;
+use legsim_demo::{DemoOptions, Results, pack};
+use legsim_package::Build;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -75,23 +76,10 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// The treadmill system of the source tree (`SystemStructure.ssd`, `resources/<set>_tuned.ssv`).
-fn default_system_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/treadmill")
-}
-
-/// Packages the FMUs into `OUT/fmus` and packs them with the treadmill system and the paper's
-/// parameter sets into `ssp`.
+/// Packages the FMUs into `OUT/fmus` and packs them with the treadmill system (`--system`,
+/// default that of the source tree) and the paper's parameter sets into `ssp`.
 fn pack_treadmill(args: &Args, ssp: &Path) -> Result<()> {
-    let system_dir = args.system.clone().unwrap_or_else(default_system_dir);
-    if !system_dir.join("SystemStructure.ssd").is_file() {
-        bail!(
-            "no treadmill system at {} (SystemStructure.ssd); pass --system DIR or use \
-             --from-csv to analyse existing results",
-            system_dir.display()
-        );
-    }
-    let fmus = crate::package::package_all(&args.out.join("fmus"), !args.no_build)
-        .context("packaging the FMUs for the demo")?;
-    crate::package::pack_with_paper_sets(&system_dir, &fmus, ssp)
+    let system_dir = args.system.clone().unwrap_or_else(pack::treadmill_dir);
+    let build = Build::from_flags(!args.no_build, false);
+    pack::pack_treadmill(&system_dir, &args.out.join("fmus"), build, ssp)
 }
