@@ -86,3 +86,71 @@ impl FmuContents<'_> {
 pub fn write_fmu(contents: FmuContents<'_>, fmu: &Path) -> Result<()> {
     write_entries(fmu, &contents.entries())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn entries_of(fmu: &Path) -> Vec<(String, Option<u32>, Vec<u8>)> {
+        use std::io::Read;
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+        (0..zip.len())
+            .map(|i| {
+                let mut entry = zip.by_index(i).unwrap();
+                let mut bytes = Vec::new();
+                entry.read_to_end(&mut bytes).unwrap();
+                (entry.name().to_owned(), entry.unix_mode(), bytes)
+            })
+            .collect()
+    }
+
+    fn contents(version: FmiVersion, documentation: Option<String>) -> FmuContents<'static> {
+        FmuContents {
+            model_identifier: "M",
+            version,
+            model_description: "<xml/>".into(),
+            binary: b"\x7fELF".to_vec(),
+            documentation,
+        }
+    }
+
+    #[test]
+    fn an_fmu_holds_the_description_the_binary_of_its_platform_and_the_documentation() {
+        let dir = tempfile::tempdir().unwrap();
+        let fmu = dir.path().join("M.fmu");
+        write_fmu(contents(FmiVersion::Fmi2, Some("<html/>".into())), &fmu).unwrap();
+        let entries = entries_of(&fmu);
+        let names: Vec<&str> = entries.iter().map(|(n, ..)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "binaries/linux64/M.so",
+                "documentation/index.html"
+            ]
+        );
+        // The binary is executable, the documents are not (file-type bits aside).
+        let modes: Vec<u32> = entries.iter().map(|(_, m, _)| m.unwrap() & 0o777).collect();
+        assert_eq!(modes, [0o644, 0o755, 0o644]);
+        assert_eq!(entries[1].2, b"\x7fELF");
+        // FMI 3.0 names the platform by its tuple; no documentation, no entry.
+        write_fmu(contents(FmiVersion::Fmi3, None), &fmu).unwrap();
+        let names: Vec<String> = entries_of(&fmu).into_iter().map(|(n, ..)| n).collect();
+        assert_eq!(
+            names,
+            ["modelDescription.xml", "binaries/x86_64-linux/M.so"]
+        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn a_name_the_reader_would_refuse_is_not_written_and_the_old_archive_stays() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a.zip");
+        std::fs::write(&out, "old").unwrap();
+        let entries = [("../evil".to_owned(), EntrySource::Bytes(Vec::new()))];
+        let err = crate::archive::write_zip(&out, &entries).unwrap_err();
+        assert!(format!("{err:#}").contains(".."), "{err:#}");
+        assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+    }
+}
