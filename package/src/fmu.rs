@@ -99,7 +99,7 @@ mod tests {
                 let mut entry = zip.by_index(i).unwrap();
                 let mut bytes = Vec::new();
                 entry.read_to_end(&mut bytes).unwrap();
-                (entry.name().to_owned(), entry.unix_mode(), bytes)
+                (entry.name().unwrap().into_owned(), entry.unix_mode(), bytes)
             })
             .collect()
     }
