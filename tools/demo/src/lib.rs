@@ -27,9 +27,11 @@ pub mod beyond;
 pub mod export;
 pub mod findings;
 pub mod opensim;
+pub mod pack;
 pub mod plant_params;
 pub mod plot;
 pub mod report;
+pub mod shipped;
 pub mod simulate;
 pub mod summary;
 
