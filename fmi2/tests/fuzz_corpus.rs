@@ -1,46 +1,22 @@
 //! Replays the committed fuzz corpora of `fuzz/` (targets `fmi_calls_controller`,
 //! `fmi_calls_plant`, `model_description`) through the same target bodies under plain
-//! `cargo test`: no cargo-fuzz, no nightly. The bodies are included from `fuzz/src/` by path,
-//! so a corpus entry that once crashed the fuzzer fails here too.
+//! `cargo test`: no cargo-fuzz, no nightly. The bodies and the replay loop are included from
+//! `fuzz/src/` by path, so a corpus entry that once crashed the fuzzer fails here too.
 #![cfg(all(
     target_os = "linux",
     any(target_arch = "x86_64", target_arch = "aarch64")
 ))]
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+#[path = "../../fuzz/src/corpus.rs"]
+mod corpus;
 #[path = "../../fuzz/src/fmi_calls.rs"]
 mod fmi_calls;
 #[path = "../../fuzz/src/model_description.rs"]
 mod model_description;
 
-/// Every file of `fuzz/corpus/<target>/` (sorted), at least one.
-fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../fuzz/corpus")
-        .join(target);
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "empty corpus {}", dir.display());
-    files
-        .into_iter()
-        .map(|p| {
-            let bytes = std::fs::read(&p).unwrap();
-            (p, bytes)
-        })
-        .collect()
-}
-
-fn replay(target: &str, body: impl Fn(&[u8])) {
-    for (path, bytes) in corpus(target) {
-        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| body(&bytes)));
-        assert!(outcome.is_ok(), "{target}: {} fails", path.display());
-    }
-}
+use corpus::replay;
 
 #[test]
 fn fmi_calls_controller_corpus() {

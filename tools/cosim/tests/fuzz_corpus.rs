@@ -1,28 +1,18 @@
 //! Replays the committed corpus of the fuzz target `ssd_ssv` (`fuzz/corpus/ssd_ssv/`) through
-//! the same target body (included from `fuzz/src/ssd_ssv.rs`) under plain `cargo test`: no
-//! cargo-fuzz, no nightly.
+//! the same target body (included from `fuzz/src/ssd_ssv.rs`, the replay loop from
+//! `fuzz/src/corpus.rs`) under plain `cargo test`: no cargo-fuzz, no nightly.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+#[path = "../../../fuzz/src/corpus.rs"]
+mod corpus;
 #[path = "../../../fuzz/src/ssd_ssv.rs"]
 mod ssd_ssv;
 
 #[test]
 fn ssd_ssv_corpus() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/corpus/ssd_ssv");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_file())
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "empty corpus {}", dir.display());
     let root = ssd_ssv::ssd_root();
-    for path in files {
-        let bytes = std::fs::read(&path).unwrap();
-        let outcome = std::panic::catch_unwind(|| ssd_ssv::ssd_ssv(&bytes, root.path()));
-        assert!(outcome.is_ok(), "ssd_ssv: {} fails", path.display());
-    }
+    corpus::replay("ssd_ssv", |bytes| ssd_ssv::ssd_ssv(bytes, root.path()));
 }
 
 /// The seeds are the real example: its SSD parses up to the generated `B_tuned.ssv` binding
