@@ -36,7 +36,9 @@ pub const ENABLED: u32 = 7;
 pub const Y0: u32 = 8;
 pub const CALCULATIONS: u32 = 9;
 
-/// Input `w` values that make the model misbehave on purpose.
+/// Input `w` values that make the model misbehave on purpose. These test the export layer in
+/// this test binary (its own `fmi2*` symbols, `fmi2Fatal` included); the importer's and the
+/// master's fault tests use `legsim_test_models::Faulty` as a loaded `.fmu` instead.
 pub const W_ERROR: f64 = 1e9;
 pub const W_FATAL: f64 = 2e9;
 pub const W_PANIC: f64 = 666.0;

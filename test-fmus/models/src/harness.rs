@@ -38,6 +38,57 @@ pub fn packaged_treadmill(var: &str) -> Option<PathBuf> {
     Some(ssp)
 }
 
+/// `[ImpedanceController.fmu, ProsthesisPlant.fmu]`: the ones `legsim fmu` packaged into
+/// `LEGSIM_FMU_DIR` when it is set and holds both, else [`fmus`]`([Controller, Plant])`.
+pub fn treadmill_fmus() -> [PathBuf; 2] {
+    if let Some(d) = std::env::var_os("LEGSIM_FMU_DIR") {
+        let d = PathBuf::from(d);
+        let (c, p) = (
+            d.join("ImpedanceController.fmu"),
+            d.join("ProsthesisPlant.fmu"),
+        );
+        if c.exists() && p.exists() {
+            return [c, p];
+        }
+    }
+    fmus([TestFmu::Controller, TestFmu::Plant]).clone()
+}
+
+/// The treadmill system as an `.ssp`: [`packaged_treadmill`]`("LEGSIM_FMU_DIR")` when
+/// `tests/run` packaged it, else `examples/treadmill` with the paper's parameter sets and the
+/// FMUs of [`TestFmu::Controller`] and [`TestFmu::Plant`], packed once per process. Either way
+/// `ImpedanceController.fmu` and `ProsthesisPlant.fmu` lie beside it.
+#[cfg(feature = "treadmill")]
+pub fn treadmill_ssp() -> PathBuf {
+    use impedance_controller::Controller;
+    static SSP: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    SSP.get_or_init(|| {
+        if let Some(ssp) = packaged_treadmill("LEGSIM_FMU_DIR") {
+            return ssp;
+        }
+        // Never removed: the files stay in use until the process ends.
+        let dir = fresh_dir("treadmill");
+        let fmus = [TestFmu::Controller.pack(&dir), TestFmu::Plant.pack(&dir)];
+        let sets: Vec<_> = impedance_controller::paper_sets()
+            .iter()
+            .map(|s| {
+                let params = legsim_cosim::parameters_for::<Controller>(&s.values).unwrap();
+                (s.name.clone(), params)
+            })
+            .collect();
+        let ssp = dir.join("treadmill.ssp");
+        legsim_cosim::pack_with_sets(
+            &workspace_root().join("examples/treadmill"),
+            &sets,
+            &fmus,
+            &ssp,
+        )
+        .unwrap();
+        ssp
+    })
+    .clone()
+}
+
 fn target_dir() -> PathBuf {
     let base = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -150,6 +201,12 @@ pub enum TestFmu {
     Strings3,
     /// [`crate::PartnerController`], `PartnerController.fmu`.
     PartnerController,
+    /// The real controller, [`impedance_controller::Controller`], `ImpedanceController.fmu`
+    /// (a debug build of `impedance-controller-fmu`).
+    Controller,
+    /// The real plant, [`prosthesis_plant::Plant`], `ProsthesisPlant.fmu` (a debug build of
+    /// `prosthesis-plant-fmu`).
+    Plant,
     /// `Gain` packed as `file` with `capability="false"` in its description: an FMU that
     /// declares less than it can, for the master's capability checks.
     GainDenying {
@@ -170,6 +227,14 @@ impl TestFmu {
             TestFmu::Strings => strings_fmu(dir),
             TestFmu::Strings3 => strings3_fmu(dir),
             TestFmu::PartnerController => partner_controller_fmu(dir),
+            TestFmu::Controller => pack_fmu::<impedance_controller::Controller>(
+                &build_cdylib("impedance-controller-fmu", "impedance_controller_fmu"),
+                dir,
+            ),
+            TestFmu::Plant => pack_fmu::<prosthesis_plant::Plant>(
+                &build_cdylib("prosthesis-plant-fmu", "prosthesis_plant_fmu"),
+                dir,
+            ),
             TestFmu::GainDenying { file, capability } => {
                 let gain = build_cdylib("legsim-test-fmu-gain", "legsim_test_fmu_gain");
                 let xml = fmi2::description::model_description_xml::<crate::Gain>();
@@ -269,6 +334,19 @@ pub fn ssd(body: &str, experiment: &str) -> String {
 pub fn experiment(stop: f64) -> String {
     format!(r#"<ssd:DefaultExperiment startTime="0" stopTime="{stop}"/>"#)
 }
+
+/// The body of the system the fault tests run ([`ssd`], [`system_dir`] with
+/// [`TestFmu::FirstOrder`] and [`TestFmu::Faulty`]): `ode` (FirstOrder) drives `bad`
+/// (Faulty) through `ode.x -> bad.u`; `bad.mode` and `bad.fail_time` choose the fault.
+pub const FAULTY_SYSTEM: &str = r#"
+<ssd:Elements>
+  <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
+  <ssd:Component name="bad" source="resources/Faulty.fmu"/>
+</ssd:Elements>
+<ssd:Connections>
+  <ssd:Connection startElement="ode" startConnector="x" endElement="bad" endConnector="u"/>
+</ssd:Connections>
+"#;
 
 /// An unpacked SSP directory: [`ssd`]`(body, experiment)` as its SystemStructure.ssd and the
 /// `.fmu` files of `models` (see [`fmus`]) in `resources/`, where `body` refers to them.

@@ -202,7 +202,9 @@ impl Model for Gain {
     }
 }
 
-/// Fails on purpose; output `y` is the model's own time.
+/// Fails on purpose; output `y` is the model's own time. The faulty model of the importer's
+/// and the master's tests (a loaded `.fmu`, the fault chosen by parameters); the export
+/// layer's own tests make their in-process `Lag` misbehave instead (`fmi2/tests/slave_support`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Faulty {
     mode: i32,

@@ -8,20 +8,10 @@ use legsim_cosim::{RunOptions, run_to_file};
 use legsim_test_models::fault;
 use legsim_test_models::harness::{self, TestFmu};
 
-const BODY: &str = r#"
-<ssd:Elements>
-  <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
-  <ssd:Component name="bad" source="resources/Faulty.fmu"/>
-</ssd:Elements>
-<ssd:Connections>
-  <ssd:Connection startElement="ode" startConnector="x" endElement="bad" endConnector="u"/>
-</ssd:Connections>
-"#;
-
 fn system() -> harness::SystemDir {
     harness::system_dir(
         &[TestFmu::FirstOrder, TestFmu::Faulty],
-        BODY,
+        harness::FAULTY_SYSTEM,
         &harness::experiment(5.0),
     )
 }

@@ -291,17 +291,8 @@ fn parameter_sets_select_by_name_and_system_parameters_fan_out() {
     assert_eq!(first(low), 1.5);
 }
 
-const FAULTY: &str = r#"
-<ssd:Elements>
-  <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
-  <ssd:Component name="bad" source="resources/Faulty.fmu"/>
-</ssd:Elements>
-<ssd:Connections>
-  <ssd:Connection startElement="ode" startConnector="x" endElement="bad" endConnector="u"/>
-</ssd:Connections>"#;
-
 fn run_faulty(mode: i32) -> (String, Table) {
-    let dir = harness::system_dir(&FMUS, FAULTY, EXPERIMENT);
+    let dir = harness::system_dir(&FMUS, harness::FAULTY_SYSTEM, EXPERIMENT);
     let options = RunOptions {
         params: vec![format!("bad.mode={mode}"), "bad.fail_time=0.5".into()],
         step: Some(0.1),

@@ -4,14 +4,11 @@
 //! treadmill run closer to a fine reference, and components that cannot roll back are refused.
 //! (tests/rollback_no_alloc.rs: the loop with rejections allocates nothing.)
 
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::Path;
 
-use impedance_controller::Controller;
 use legsim_cosim::{Coupling, Package, Rollback, RunOptions, RunSummary, run};
 use legsim_test_models::fault;
 use legsim_test_models::harness::{self, TestFmu};
-use prosthesis_plant::Plant;
 
 /// FirstOrder, Gain, Faulty, and two Gains whose descriptions deny FMU state or variable steps.
 const FMUS: [TestFmu; 5] = [
@@ -320,47 +317,11 @@ fn fmi3_components_are_refused_at_setup() {
     assert!(csv.is_empty());
 }
 
-/// The packaged treadmill system (LEGSIM_FMU_DIR, as tests/run sets it), else the two FMUs
-/// built (debug) and packed here with the paper's sets.
-fn treadmill_ssp() -> PathBuf {
-    static SSP: OnceLock<(PathBuf, Option<tempfile::TempDir>)> = OnceLock::new();
-    SSP.get_or_init(|| {
-        if let Some(ssp) = harness::packaged_treadmill("LEGSIM_FMU_DIR") {
-            return (ssp, None);
-        }
-        let dir = tempfile::tempdir().unwrap();
-        let controller = harness::pack_fmu::<Controller>(
-            &harness::build_cdylib("impedance-controller-fmu", "impedance_controller_fmu"),
-            dir.path(),
-        );
-        let plant = harness::pack_fmu::<Plant>(
-            &harness::build_cdylib("prosthesis-plant-fmu", "prosthesis_plant_fmu"),
-            dir.path(),
-        );
-        let sets: Vec<_> = impedance_controller::paper_sets()
-            .iter()
-            .map(|s| {
-                let params = legsim_cosim::parameters_for::<Controller>(&s.values).unwrap();
-                (s.name.clone(), params)
-            })
-            .collect();
-        let ssp = dir.path().join("treadmill.ssp");
-        legsim_cosim::pack_with_sets(
-            &harness::workspace_root().join("examples/treadmill"),
-            &sets,
-            &[controller, plant],
-            &ssp,
-        )
-        .unwrap();
-        (ssp, Some(dir))
-    })
-    .0
-    .clone()
-}
-
 #[test]
 fn a_coupling_tolerance_brings_a_coarse_treadmill_run_close_to_a_fine_one() {
-    let ssp = treadmill_ssp();
+    // The packaged treadmill system (LEGSIM_FMU_DIR, as tests/run sets it), else the two FMUs
+    // built (debug) and packed with the paper's sets.
+    let ssp = harness::treadmill_ssp();
     // Two strides (2.7 s) at 10 ms against 0.5 ms, the default set, Jacobi.
     let options = |step: f64, tolerance: Option<f64>| RunOptions {
         stop_time: Some(2.7),

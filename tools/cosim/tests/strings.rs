@@ -2,35 +2,14 @@
 //! String parameter from an `.ssv`, String columns recorded as quoted CSV text, and the clear
 //! errors of a type mismatch and of a number for a String in an `.ssv`.
 
-use std::fs;
-use std::path::PathBuf;
-use std::sync::OnceLock;
-
 use legsim_cosim::{Coupling, Package, RunOptions, run};
-use legsim_test_models::harness;
-
-fn strings_fmu() -> &'static PathBuf {
-    static FMU: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
-    let (_, path) = FMU.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let fmu = harness::strings_fmu(dir.path());
-        (dir, fmu)
-    });
-    path
-}
+use legsim_test_models::harness::{self, TestFmu};
 
 /// Two Strings instances `a` -> `b` (`a.message -> b.label`, `a.y -> b.u`); `b_prefix` is
 /// the ssv value element of b's prefix; `extra` more connections.
-fn system(b_prefix: &str, extra: &str) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    let resources = dir.path().join("resources");
-    fs::create_dir_all(&resources).unwrap();
-    fs::copy(strings_fmu(), resources.join("Strings.fmu")).unwrap();
-    let ssd = format!(
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
-    xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="t">
-<ssd:System name="s">
+fn system(b_prefix: &str, extra: &str) -> harness::SystemDir {
+    let body = format!(
+        r#"
 <ssd:Elements>
   <ssd:Component name="a" source="resources/Strings.fmu"/>
   <ssd:Component name="b" source="resources/Strings.fmu">
@@ -46,16 +25,12 @@ fn system(b_prefix: &str, extra: &str) -> tempfile::TempDir {
   <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/>
   {extra}
 </ssd:Connections>
-</ssd:System>
-<ssd:DefaultExperiment startTime="0" stopTime="0.03"/>
-</ssd:SystemStructureDescription>
 "#
     );
-    fs::write(dir.path().join("SystemStructure.ssd"), ssd).unwrap();
-    dir
+    harness::system_dir(&[TestFmu::Strings], &body, &harness::experiment(0.03))
 }
 
-fn run_system(dir: &tempfile::TempDir, options: &RunOptions) -> anyhow::Result<String> {
+fn run_system(dir: &harness::SystemDir, options: &RunOptions) -> anyhow::Result<String> {
     let package = Package::open(dir.path())?;
     let mut out = Vec::new();
     run(&package, options, &mut out)?;

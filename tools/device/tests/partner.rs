@@ -8,19 +8,12 @@ mod support;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
 
 use legsim_device::DeviceArgs;
 use support::*;
 
 fn partner_fmu() -> &'static Path {
-    static FMU: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
-    let (_, path) = FMU.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let fmu = legsim_test_models::harness::partner_controller_fmu(dir.path());
-        (dir, fmu)
-    });
-    path
+    &legsim_test_models::harness::fmus([legsim_test_models::harness::TestFmu::PartnerController])[0]
 }
 
 /// The partner's names for the contract's, as a lab would write them (`--mapping`).

@@ -17,14 +17,6 @@ fn system(body: &str, stop: f64) -> harness::SystemDir {
     harness::system_dir(&fmus, body, &harness::experiment(stop))
 }
 
-const FAULTY: &str = r#"<ssd:Elements>
-  <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
-  <ssd:Component name="bad" source="resources/Faulty.fmu"/>
-</ssd:Elements>
-<ssd:Connections>
-  <ssd:Connection startElement="ode" startConnector="x" endElement="bad" endConnector="u"/>
-</ssd:Connections>"#;
-
 const LOOP: &str = r#"<ssd:Elements>
   <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
   <ssd:Component name="gain" source="resources/Gain.fmu"/>
@@ -63,7 +55,7 @@ fn parse_rows(text: &str) -> usize {
 }
 
 fn run_faulty(mode: i32, fail_time: f64) -> (std::process::Output, String) {
-    let dir = system(FAULTY, 2.0);
+    let dir = system(harness::FAULTY_SYSTEM, 2.0);
     let csv = dir.path().join("out.csv");
     let output = Command::new(LEGSIM)
         .arg("run")

@@ -4,9 +4,6 @@
 //! Every command runs under a timeout (a hang fails the test, it does not stall it). The
 //! binary is `$LEGSIM` when set (what `tests/run` builds), else this crate's.
 
-#[path = "../../sweep/tests/common.rs"]
-mod common;
-
 use std::fs;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -102,14 +99,6 @@ const LOOP: &str = r#"<ssd:Elements>
   <ssd:Connection startElement="gain" startConnector="y" endElement="ode" endConnector="u"/>
 </ssd:Connections>"#;
 
-const FAULTY: &str = r#"<ssd:Elements>
-  <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
-  <ssd:Component name="bad" source="resources/Faulty.fmu"/>
-</ssd:Elements>
-<ssd:Connections>
-  <ssd:Connection startElement="ode" startConnector="x" endElement="bad" endConnector="u"/>
-</ssd:Connections>"#;
-
 const OLD: &str = "time,old\n0,1\n";
 
 /// Writes the "results of an earlier run" to `path`.
@@ -188,7 +177,7 @@ fn a_run_that_fails_before_any_row_creates_no_out() {
 
 #[test]
 fn a_run_that_fails_midway_keeps_its_rows_beside_an_existing_out() {
-    let dir = system(FAULTY, EXPERIMENT);
+    let dir = system(harness::FAULTY_SYSTEM, EXPERIMENT);
     let keep = dir.path().join("keep.csv");
     old_results(&keep);
     let mode = format!("bad.mode={}", fault::ERROR);
@@ -247,7 +236,7 @@ fn an_out_equal_to_an_input_is_refused_naming_both() {
         assert_eq!(fs::read_to_string(&ssd).unwrap(), ssd_text);
     }
     // An .ssp archive as its own output.
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let copy = dir.path().join("self.ssp");
     fs::copy(&ssp, &copy).unwrap();
     let before = fs::read(&copy).unwrap();
@@ -434,7 +423,7 @@ fn numeric_options_of_estimate_are_refused_by_name_or_run_bounded() {
 
 #[test]
 fn a_sweep_with_a_misspelt_name_is_refused_before_the_first_run() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("runs.csv");
     for (option, value) in [
@@ -462,7 +451,7 @@ fn a_sweep_with_a_misspelt_name_is_refused_before_the_first_run() {
 
 #[test]
 fn a_sweep_in_which_every_run_fails_exits_non_zero() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("runs.csv");
     // 0.5 s: no complete stride, so no run has metrics.
@@ -485,7 +474,7 @@ fn a_sweep_in_which_every_run_fails_exits_non_zero() {
 
 #[test]
 fn absurd_sweep_jobs_are_refused_and_jobs_are_capped_by_the_runs() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("runs.csv");
     let o = legsim_within(
@@ -753,7 +742,7 @@ fn a_truncated_or_foreign_fmu_binary_is_named_not_a_crash() {
 
 #[test]
 fn a_sweep_does_not_resume_rows_computed_with_other_fixed_options() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("runs.csv");
     let sweep = |extra: &[&str]| {
@@ -792,7 +781,7 @@ fn a_sweep_does_not_resume_rows_computed_with_other_fixed_options() {
 
 #[test]
 fn numeric_options_of_device_are_refused_by_name_or_run_bounded() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let fmus = ssp.parent().unwrap();
     let (controller, plant) = (
         fmus.join("ImpedanceController.fmu"),
@@ -904,7 +893,7 @@ const SWEEP_OPTIONS: &[(&str, &str)] = &[
 
 #[test]
 fn numeric_options_of_sweep_are_refused_by_name_or_run_bounded() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let (out, parquet) = (dir.path().join("runs.csv"), dir.path().join("runs.parquet"));
     let started = Instant::now();
@@ -967,7 +956,7 @@ const TUNE_OPTIONS: &[(&str, &str, &[&str])] = &[
 
 #[test]
 fn numeric_options_of_tune_are_refused_by_name_or_run_bounded() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tuned");
     fs::create_dir_all(&out).unwrap();

@@ -5,21 +5,14 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::sync::OnceLock;
 
-use legsim_test_models::harness;
+use legsim_test_models::harness::{self, TestFmu};
 
 const LEGSIM: &str = env!("CARGO_BIN_EXE_legsim");
 
 /// FirstOrder.fmu (`x' = (u - x) / T`, DefaultExperiment 0..1 s, step 0.01 s).
 fn first_order() -> &'static Path {
-    static FMU: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
-    let (_, path) = FMU.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let fmu = harness::first_order_fmu(dir.path());
-        (dir, fmu)
-    });
-    path
+    &harness::fmus([TestFmu::FirstOrder])[0]
 }
 
 fn legsim(args: &[&str], fmu: &Path, out: Option<&Path>) -> Output {
@@ -145,13 +138,7 @@ fn info_reads_the_same_fmu() {
 
 /// Strings.fmu: String variables of every causality (test-fmus/models/src/strings.rs).
 fn strings() -> &'static Path {
-    static FMU: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
-    let (_, path) = FMU.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let fmu = harness::strings_fmu(dir.path());
-        (dir, fmu)
-    });
-    path
+    &harness::fmus([TestFmu::Strings])[0]
 }
 
 /// The header and the records of a CSV with quoted text fields.
@@ -341,13 +328,7 @@ fn sweep_refuses_an_fmu_alone_by_saying_what_it_needs() {
 
 /// The same `Strings` model as an FMI 3.0 FMU (test-fmus/strings3).
 fn strings3() -> &'static Path {
-    static FMU: OnceLock<(tempfile::TempDir, PathBuf)> = OnceLock::new();
-    let (_, path) = FMU.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
-        let fmu = harness::strings3_fmu(dir.path());
-        (dir, fmu)
-    });
-    path
+    &harness::fmus([TestFmu::Strings3])[0]
 }
 
 #[test]

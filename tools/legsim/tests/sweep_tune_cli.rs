@@ -3,12 +3,11 @@
 //! within the bounds and writes its history and a parameter set that reproduces the best run,
 //! and bad input gives a clear message and a non-zero exit status.
 
-#[path = "../../sweep/tests/common.rs"]
-mod common;
-
 use std::fs;
 use std::path::Path;
 use std::process::{Command, Output};
+
+use legsim_test_models::harness;
 
 const LEGSIM: &str = env!("CARGO_BIN_EXE_legsim");
 /// Three complete strides of 1.3 s.
@@ -55,7 +54,7 @@ fn csv_rows(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 
 #[test]
 fn a_sweep_draws_a_heat_map_and_a_line() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let ssp = ssp.to_str().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let runs = dir.path().join("runs.csv");
@@ -145,7 +144,7 @@ fn a_sweep_draws_a_heat_map_and_a_line() {
 /// same in every run; it draws the peak push-off power, which the runs differ in.
 #[test]
 fn a_sweep_plot_without_a_metric_draws_push_off_power() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let runs = dir.path().join("runs.csv");
     let png = dir.path().join("alpha.png");
@@ -188,7 +187,7 @@ fn a_sweep_plot_without_a_metric_draws_push_off_power() {
 
 #[test]
 fn tune_improves_on_its_start_within_the_bounds() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let ssp = ssp.to_str().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tune");
@@ -353,7 +352,7 @@ fn tune_improves_on_its_start_within_the_bounds() {
 
 #[test]
 fn tune_on_the_papers_criterion() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("crit");
     ok(&legsim(&[
@@ -388,7 +387,7 @@ fn tune_on_the_papers_criterion() {
 
 #[test]
 fn tune_refuses_bad_input_clearly() {
-    let ssp = common::treadmill_ssp();
+    let ssp = harness::treadmill_ssp();
     let ssp = ssp.to_str().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("t");

@@ -1,13 +1,14 @@
 //! Grid expansion, sharding, merging, resuming, failed runs and a real sweep of the treadmill.
 
-mod common;
-
 use std::collections::BTreeSet;
 use std::fs;
 use std::path::Path;
 
 use legsim_cosim::RunOptions;
 use legsim_sweep::{Axis, Grid, Metric, Shard, Sweep, merge};
+// `$LEGSIM_FMU_DIR/treadmill.ssp` (what `tests/run` packages), else the two FMUs built with the
+// test harness and packed with the paper's parameter sets, once per test binary.
+use legsim_test_models::harness::treadmill_ssp;
 
 // ---- grid ----
 
@@ -171,7 +172,7 @@ fn merge_sorts_shards_and_checks_them() {
 /// 2.7 s: two complete strides of 1.3 s (and the heel strike that closes the second).
 fn treadmill_sweep(grid: &[&str]) -> Sweep {
     Sweep {
-        system: common::treadmill_ssp(),
+        system: treadmill_ssp(),
         grid: Grid::parse(grid).unwrap(),
         metrics: Metric::ALL.to_vec(),
         average_last: 15,
@@ -330,11 +331,9 @@ fn unpacked_systems_and_bare_ssds_sweep_like_the_archive() {
     let dir = tempfile::tempdir().unwrap();
     let reference = dir.path().join("ssp.csv");
     treadmill_sweep(&GRID_2X2).run(&reference).unwrap();
-    let unpacked = legsim_cosim::archive::unpack(
-        &common::treadmill_ssp(),
-        legsim_cosim::archive::Limits::default(),
-    )
-    .unwrap();
+    let unpacked =
+        legsim_cosim::archive::unpack(&treadmill_ssp(), legsim_cosim::archive::Limits::default())
+            .unwrap();
     let renamed = unpacked.path().join("renamed.ssd");
     fs::copy(unpacked.path().join("SystemStructure.ssd"), &renamed).unwrap();
     for system in [unpacked.path().to_path_buf(), renamed] {
@@ -354,7 +353,7 @@ fn unpacked_systems_and_bare_ssds_sweep_like_the_archive() {
 
 #[test]
 fn every_worker_gets_its_own_unpacked_fmu_binaries() {
-    let staged = legsim_sweep::stage::Staged::new(&common::treadmill_ssp(), 2).unwrap();
+    let staged = legsim_sweep::stage::Staged::new(&treadmill_ssp(), 2).unwrap();
     assert_eq!(staged.workers(), 2);
     let binary = |w: usize| {
         let p = staged.package(w);

@@ -2,36 +2,15 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 use legsim_device::{DeviceArgs, Settings};
 
 /// (ImpedanceController.fmu, ProsthesisPlant.fmu): the packaged FMUs of `tests/run`
-/// (LEGSIM_FMU_DIR), or the cdylibs built and packed once for this test binary.
+/// (LEGSIM_FMU_DIR), or the cdylibs built and packed once for this test binary
+/// (`harness::treadmill_fmus`).
 pub fn fmus() -> (PathBuf, PathBuf) {
-    static FMUS: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
-    FMUS.get_or_init(|| {
-        if let Some(d) = std::env::var_os("LEGSIM_FMU_DIR") {
-            let d = PathBuf::from(d);
-            let (c, p) = (
-                d.join("ImpedanceController.fmu"),
-                d.join("ProsthesisPlant.fmu"),
-            );
-            if c.exists() && p.exists() {
-                return (c, p);
-            }
-        }
-        // Kept for the whole test process.
-        let dir = Box::leak(Box::new(tempfile::tempdir().unwrap()));
-        use legsim_test_models::harness::{build_cdylib, pack_fmu};
-        let c = build_cdylib("impedance-controller-fmu", "impedance_controller_fmu");
-        let p = build_cdylib("prosthesis-plant-fmu", "prosthesis_plant_fmu");
-        (
-            pack_fmu::<impedance_controller::Controller>(&c, dir.path()),
-            pack_fmu::<prosthesis_plant::Plant>(&p, dir.path()),
-        )
-    })
-    .clone()
+    let [c, p] = legsim_test_models::harness::treadmill_fmus();
+    (c, p)
 }
 
 /// The command to run: `$LEGSIM` (the built `legsim`) if set, else this crate's
