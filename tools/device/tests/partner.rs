@@ -10,10 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use legsim_device::DeviceArgs;
+use legsim_test_models::harness::{self, TestFmu};
 use support::*;
 
 fn partner_fmu() -> &'static Path {
-    &legsim_test_models::harness::fmus([legsim_test_models::harness::TestFmu::PartnerController])[0]
+    &harness::fmus([TestFmu::PartnerController])[0]
 }
 
 /// The partner's names for the contract's, as a lab would write them (`--mapping`).
