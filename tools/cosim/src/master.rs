@@ -42,15 +42,17 @@ use recording::{Recording, Reuse};
 use stages::Stage;
 use step_control::StepControl;
 
-/// How outputs reach inputs at a communication point.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// How outputs reach inputs at a communication point. Its names on a command line (with the
+/// crate feature `clap`), in config files and in reports are `jacobi` and `gauss-seidel`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
 pub enum Coupling {
-    /// Every connection carries the source's output as read at `t` before any input at `t`
-    /// is set.
+    /// Every output is read at t before any input at t is set, then all components step
     #[default]
     Jacobi,
-    /// Connections run in the order of the direct-feedthrough dependencies, so an output is
-    /// read after the inputs it depends on were set at `t`.
+    /// Outputs are read after the inputs they depend on directly were set at t (connections
+    /// in feedthrough order)
     GaussSeidel,
 }
 

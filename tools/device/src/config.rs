@@ -114,7 +114,7 @@ pub struct DeviceArgs {
     #[arg(long, value_name = "S")]
     pub stop_ramp: Option<f64>,
     /// Coupling within a period, as `legsim run --coupling` [default: gauss-seidel].
-    #[arg(long, value_parser = coupling_parser())]
+    #[arg(long, value_enum)]
     pub coupling: Option<Coupling>,
     /// After an overrun: skip to the next future deadline, or run the missed periods late,
     /// back to back [default: skip].
@@ -174,7 +174,7 @@ pub struct FileConfig {
     pub ankle_velocity_range: Option<[f64; 2]>,
     pub heel_force_range: Option<[f64; 2]>,
     pub stop_ramp: Option<f64>,
-    #[serde(default, deserialize_with = "deserialize_coupling")]
+    #[serde(default)]
     pub coupling: Option<Coupling>,
     pub on_overrun: Option<OverrunPolicy>,
     pub max_catch_up: Option<u64>,
@@ -183,56 +183,6 @@ pub struct FileConfig {
     pub report: Option<PathBuf>,
     pub udp_timeout: Option<f64>,
     pub echo_log: Option<bool>,
-}
-
-/// The names of a [`Coupling`] on the command line, in the config file and in the report
-/// (`gauss-seidel`, `jacobi`): the master's type has no clap or serde names of its own.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum CouplingName {
-    /// Sensors are set first, then the torque is read: it already answers this period's
-    /// sensors (the controller has direct feedthrough). The default.
-    GaussSeidel,
-    /// The torque is read before this period's sensors are set (one period of delay).
-    Jacobi,
-}
-
-impl From<CouplingName> for Coupling {
-    fn from(name: CouplingName) -> Coupling {
-        match name {
-            CouplingName::GaussSeidel => Coupling::GaussSeidel,
-            CouplingName::Jacobi => Coupling::Jacobi,
-        }
-    }
-}
-
-impl From<Coupling> for CouplingName {
-    fn from(coupling: Coupling) -> CouplingName {
-        match coupling {
-            Coupling::GaussSeidel => CouplingName::GaussSeidel,
-            Coupling::Jacobi => CouplingName::Jacobi,
-        }
-    }
-}
-
-/// `--coupling NAME` parsed by its [`CouplingName`] (the same possible values and help).
-fn coupling_parser() -> impl clap::builder::TypedValueParser<Value = Coupling> {
-    use clap::builder::TypedValueParser as _;
-    clap::builder::EnumValueParser::<CouplingName>::new().map(Coupling::from)
-}
-
-fn deserialize_coupling<'de, D: serde::Deserializer<'de>>(
-    deserializer: D,
-) -> std::result::Result<Option<Coupling>, D::Error> {
-    Ok(Option::<CouplingName>::deserialize(deserializer)?.map(Coupling::from))
-}
-
-/// `coupling` of the report under its [`CouplingName`].
-pub fn serialize_coupling<S: serde::Serializer>(
-    coupling: &Coupling,
-    serializer: S,
-) -> std::result::Result<S::Ok, S::Error> {
-    serde::Serialize::serialize(&CouplingName::from(*coupling), serializer)
 }
 
 /// Where sensor frames come from.

@@ -63,7 +63,6 @@ pub struct RealTime {
 pub struct Report {
     pub mode: &'static str,
     pub transport: &'static str,
-    #[serde(serialize_with = "crate::config::serialize_coupling")]
     pub coupling: Coupling,
     pub rate_hz: f64,
     pub period_us: f64,

@@ -18,8 +18,8 @@ use crate::transport::{Read, Transport};
 /// co-simulation master's two schemes (`legsim run --coupling`). Gauss-Seidel sets the sensors
 /// first, then reads the torque, which already answers this period's sensors (the controller
 /// has direct feedthrough); Jacobi reads the torque before this period's sensors are set (one
-/// period of delay). Named on the command line and in the config file by
-/// [`crate::config::CouplingName`].
+/// period of delay). Named on the command line, in the config file and in the report by its own
+/// names, `gauss-seidel` and `jacobi`.
 pub use legsim_cosim::Coupling;
 
 /// The device's coupling unless one is configured: Gauss-Seidel, where the master defaults to

@@ -5,31 +5,6 @@ use std::path::PathBuf;
 
 use legsim_cosim::{Coupling, Package, Rollback, RunOptions};
 
-/// The command-line names of the master's [`Coupling`] (`--coupling jacobi|gauss-seidel`):
-/// the master's type has no clap names of its own.
-#[derive(Clone, Copy, Debug, clap::ValueEnum)]
-pub enum CouplingArg {
-    /// Every component reads the outputs of time t, then all step.
-    Jacobi,
-    /// Outputs are read after the inputs they depend on directly were set (feedthrough order).
-    GaussSeidel,
-}
-
-impl From<CouplingArg> for Coupling {
-    fn from(arg: CouplingArg) -> Coupling {
-        match arg {
-            CouplingArg::Jacobi => Coupling::Jacobi,
-            CouplingArg::GaussSeidel => Coupling::GaussSeidel,
-        }
-    }
-}
-
-/// `--coupling NAME` parsed by its [`CouplingArg`] (the same possible values and help).
-fn coupling_parser() -> impl clap::builder::TypedValueParser<Value = Coupling> {
-    use clap::builder::TypedValueParser as _;
-    clap::builder::EnumValueParser::<CouplingArg>::new().map(Coupling::from)
-}
-
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The system: an .ssp archive, an unpacked SSP directory or a SystemStructure.ssd; or one
@@ -51,7 +26,7 @@ pub struct Args {
     /// Columns to record, INSTANCE.VARIABLE separated by commas (default: every output).
     #[arg(long, value_delimiter = ',', value_name = "A.B,C.D")]
     pub record: Option<Vec<String>>,
-    #[arg(long, value_parser = coupling_parser(), default_value = "jacobi")]
+    #[arg(long, value_enum, default_value = "jacobi")]
     pub coupling: Coupling,
     /// The result CSV (default: standard output).
     #[arg(long, value_name = "FILE.csv")]
