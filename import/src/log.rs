@@ -1,5 +1,5 @@
 //! The one log sink of both backends: what an FMU sends to its logger callback lands in a
-//! bounded per-instance buffer ([`LogSink`]), whose recent lines every [`crate::CallError`]
+//! bounded per-instance buffer (`LogSink`), whose recent lines every [`crate::CallError`]
 //! carries. The callbacks themselves differ by version (FMI 2.0's is variadic), so each backend
 //! has its own, and both push here.
 
