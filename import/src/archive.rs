@@ -134,8 +134,12 @@ fn check_declared<R: io::Read + io::Seek>(
     Ok(())
 }
 
-/// Unpacks `archive` into a new private temporary directory.
-pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
+/// `archive` opened as a zip whose entries have all passed [`check_declared`] (count, names,
+/// types, declared sizes), before anything is read from them.
+fn open_checked(
+    archive: &Path,
+    limits: Limits,
+) -> Result<zip::ZipArchive<io::BufReader<fs::File>>> {
     let file =
         fs::File::open(archive).with_context(|| format!("cannot open {}", archive.display()))?;
     let mut zip = zip::ZipArchive::new(io::BufReader::new(file))
@@ -149,6 +153,56 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
         );
     }
     check_declared(&mut zip, archive, limits)?;
+    Ok(zip)
+}
+
+/// An archive read in place, without unpacking it: its entry names, and one entry at a time
+/// read into memory. Opened by [`open`] under the same rules as [`unpack`].
+pub struct Archive {
+    path: PathBuf,
+    zip: zip::ZipArchive<io::BufReader<fs::File>>,
+    names: Vec<String>,
+    limits: Limits,
+}
+
+/// Opens `archive` for reading in place: every entry is checked as [`unpack`] checks it
+/// (count, names that could escape, symbolic links, duplicates, declared sizes).
+pub fn open(archive: &Path, limits: Limits) -> Result<Archive> {
+    let zip = open_checked(archive, limits)?;
+    let names = zip
+        .file_names()
+        .map(|n| n.map(|n| n.into_owned()))
+        .collect::<Result<Vec<String>, _>>()
+        .with_context(|| format!("{}: unreadable entry names", archive.display()))?;
+    Ok(Archive {
+        path: archive.to_path_buf(),
+        zip,
+        names,
+        limits,
+    })
+}
+
+impl Archive {
+    /// The entry names as written, in the archive's order (directories end with `/`).
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The bytes of the entry called exactly `name`, at most [`Limits::max_entry_bytes`] (an
+    /// entry that turns out longer than it declared is refused while reading).
+    pub fn read(&mut self, name: &str) -> Result<Vec<u8>> {
+        let context = || format!("{}: entry {name:?}", self.path.display());
+        let mut entry = self.zip.by_name(name).with_context(context)?;
+        let mut bytes = Vec::new();
+        copy_limited(&mut entry, &mut bytes, self.limits.max_entry_bytes, name)
+            .with_context(context)?;
+        Ok(bytes)
+    }
+}
+
+/// Unpacks `archive` into a new private temporary directory.
+pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
+    let mut zip = open_checked(archive, limits)?;
     let dir = owned_tempdir("")?;
     let mut total = 0u64;
     for index in 0..zip.len() {
@@ -309,6 +363,28 @@ mod tests {
         assert!(format!("{err:#}").contains("than the limit"), "{err:#}");
         let ok = unpack(&zip_path, Limits::default()).unwrap();
         assert_eq!(fs::metadata(ok.path().join("big.bin")).unwrap().len(), 4096);
+    }
+
+    #[test]
+    fn an_archive_is_listed_and_read_in_place_under_the_same_rules() {
+        let dir = tempfile::tempdir().unwrap();
+        let zip_path = dir.path().join("a.zip");
+        let entries = [
+            ("d/x.txt".into(), b"hi".to_vec()),
+            ("y".into(), vec![0u8; 64]),
+        ];
+        write_zip(&zip_path, &entries).unwrap();
+        let mut archive = open(&zip_path, Limits::default()).unwrap();
+        assert_eq!(archive.names(), ["d/x.txt", "y"]);
+        assert_eq!(archive.read("d/x.txt").unwrap(), b"hi");
+        assert!(archive.read("x.txt").is_err());
+        let small = Limits {
+            max_entry_bytes: 10,
+            ..Limits::default()
+        };
+        assert!(open(&zip_path, small).is_err());
+        write_zip(&zip_path, &[("../x".into(), b"1".to_vec())]).unwrap();
+        assert!(open(&zip_path, Limits::default()).is_err());
     }
 
     #[test]

@@ -4,6 +4,10 @@
 //! `fmiVersion` attribute. FMI 3.0 is read into the same shape: `guid` holds the
 //! instantiation token, `Float64` is [`ScalarType::Real`] and `Int32` is
 //! [`ScalarType::Integer`], value references are kept as declared.
+//!
+//! Beyond what a master uses, a description also carries what the file declares for reports
+//! such as `legsim info` ([`Declared`]: metadata, the interface elements' attributes as
+//! written, units, log categories), and each variable its `initial`, `min` and `max`.
 
 use anyhow::Context as _;
 use legsim_model::{Causality, Variability};
@@ -11,6 +15,7 @@ use serde::Deserialize;
 
 use crate::error::ImportError;
 
+mod declared;
 mod fmi2;
 mod fmi3;
 
@@ -27,6 +32,22 @@ pub enum ScalarType {
     Enumeration,
     /// `String`.
     String,
+}
+
+impl ScalarType {
+    /// The type's element name in the FMI version `fmi_version` (`Real` or `Float64`, ...).
+    pub fn element_name(self, fmi_version: &str) -> &'static str {
+        let fmi3 = fmi_version.starts_with("3.");
+        match self {
+            ScalarType::Real if fmi3 => "Float64",
+            ScalarType::Real => "Real",
+            ScalarType::Integer if fmi3 => "Int32",
+            ScalarType::Integer => "Integer",
+            ScalarType::Boolean => "Boolean",
+            ScalarType::Enumeration => "Enumeration",
+            ScalarType::String => "String",
+        }
+    }
 }
 
 /// One `<ScalarVariable>`.
@@ -48,6 +69,24 @@ pub struct ModelVariable {
     pub unit: Option<String>,
     /// The `description` attribute, if declared.
     pub description: Option<String>,
+    /// The `initial` attribute as written, if declared.
+    pub initial: Option<String>,
+    /// The `min` attribute as written, if declared.
+    pub min: Option<String>,
+    /// The `max` attribute as written, if declared.
+    pub max: Option<String>,
+}
+
+impl ModelVariable {
+    /// The causality as the attribute spells it (`input`, `parameter`, ...).
+    pub fn causality_name(&self) -> &'static str {
+        legsim_model::validate::causality_name(self.causality)
+    }
+
+    /// The variability as the attribute spells it (`continuous`, `fixed`, ...).
+    pub fn variability_name(&self) -> &'static str {
+        legsim_model::validate::variability_name(self.variability)
+    }
 }
 
 /// How an output depends on a known (`dependenciesKind`).
@@ -119,6 +158,41 @@ pub struct CoSimulationCapabilities {
     pub provides_directional_derivative: bool,
 }
 
+/// What a `modelDescription.xml` declares beyond what a master uses, as written (for reports:
+/// `legsim info`). The attribute values are the file's text, unparsed.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Declared {
+    /// `version` (of the model), if any.
+    pub version: Option<String>,
+    /// `author`, if any.
+    pub author: Option<String>,
+    /// `copyright`, if any.
+    pub copyright: Option<String>,
+    /// `license`, if any.
+    pub license: Option<String>,
+    /// `generationDateAndTime`, if any.
+    pub generation_date_and_time: Option<String>,
+    /// `variableNamingConvention`, if any.
+    pub variable_naming_convention: Option<String>,
+    /// FMI 2.0's `numberOfEventIndicators` attribute, or FMI 3.0's count of `EventIndicator`
+    /// elements when there is at least one.
+    pub number_of_event_indicators: Option<String>,
+    /// The `<CoSimulation>` element's attributes (`modelIdentifier` and the capability flags)
+    /// in document order, if the element is there.
+    pub co_simulation: Option<Vec<(String, String)>>,
+    /// The `<ModelExchange>` element's attributes in document order, if the element is there.
+    pub model_exchange: Option<Vec<(String, String)>>,
+    /// The `<DefaultExperiment>` element's attributes in document order (empty without one).
+    pub default_experiment: Vec<(String, String)>,
+    /// The names of the `<UnitDefinitions>` units.
+    pub units: Vec<String>,
+    /// The names of the `<LogCategories>` categories.
+    pub log_categories: Vec<String>,
+    /// The number of continuous states: FMI 2.0's `<Derivatives>` unknowns, FMI 3.0's
+    /// `<ContinuousStateDerivative>` elements.
+    pub continuous_states: usize,
+}
+
 /// A `modelDescription.xml` of either version, as a master needs it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelDescription {
@@ -140,6 +214,8 @@ pub struct ModelDescription {
     pub variables: Vec<ModelVariable>,
     /// The outputs' declared dependencies (`ModelStructure`).
     pub outputs: Vec<OutputDependencies>,
+    /// What the file declares beyond that, as written (metadata, interfaces, units, ...).
+    pub declared: Declared,
 }
 
 /// Only the `fmiVersion` attribute: enough to choose the reader.
@@ -149,11 +225,17 @@ struct Version {
     fmi_version: String,
 }
 
+/// The root's `fmiVersion` attribute as written, if the text has a readable one.
+pub fn declared_version(xml: &str) -> Option<String> {
+    quick_xml::de::from_str::<Version>(xml)
+        .ok()
+        .map(|v| v.fmi_version)
+}
+
 /// The major FMI version the text declares: 3 for a readable `fmiVersion` 3.x, otherwise 2
 /// (so anything else goes the FMI 2.0 way and gets its messages).
 pub fn declared_major_version(xml: &str) -> u32 {
-    let is_fmi3 =
-        quick_xml::de::from_str::<Version>(xml).is_ok_and(|v| v.fmi_version.starts_with("3."));
+    let is_fmi3 = declared_version(xml).is_some_and(|v| v.starts_with("3."));
     if is_fmi3 { 3 } else { 2 }
 }
 

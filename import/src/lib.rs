@@ -44,7 +44,7 @@ pub mod log;
 
 pub use component::{Component, Fmu, Instance};
 pub use description::{
-    CoSimulationCapabilities, DefaultExperimentInfo, DependencyKind, ModelDescription,
+    CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, ModelDescription,
     ModelVariable, OutputDependencies, ScalarType,
 };
 pub use error::{CallError, ImportError};

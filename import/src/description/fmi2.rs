@@ -4,7 +4,7 @@ use legsim_model::{Causality, Variability};
 use serde::Deserialize;
 
 use super::{
-    CoSimulationCapabilities, DefaultExperimentInfo, DependencyKind, ModelDescription,
+    CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, ModelDescription,
     ModelVariable, OutputDependencies, ScalarType,
 };
 use crate::error::ImportError;
@@ -81,6 +81,10 @@ struct RawTyped {
     start: Option<String>,
     #[serde(rename = "@unit")]
     unit: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -95,6 +99,8 @@ struct RawScalarVariable {
     causality: Option<String>,
     #[serde(rename = "@variability")]
     variability: Option<String>,
+    #[serde(rename = "@initial")]
+    initial: Option<String>,
     #[serde(rename = "Real")]
     real: Option<RawTyped>,
     #[serde(rename = "Integer")]
@@ -198,6 +204,9 @@ fn convert_variable(raw: RawScalarVariable) -> Result<ModelVariable, ImportError
         start: typed.start,
         unit: typed.unit,
         description: raw.description,
+        initial: raw.initial,
+        min: typed.min,
+        max: typed.max,
     })
 }
 
@@ -293,6 +302,7 @@ impl ModelDescription {
             .into_iter()
             .map(|u| convert_output(u, count))
             .collect::<Result<Vec<_>, _>>()?;
+        let declared = Declared::read(xml).map_err(|e| invalid(format!("not readable: {e}")))?;
         Ok(ModelDescription {
             fmi_version: raw.fmi_version,
             model_name: raw.model_name,
@@ -308,6 +318,7 @@ impl ModelDescription {
             }),
             variables,
             outputs,
+            declared,
         })
     }
 }

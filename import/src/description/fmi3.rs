@@ -7,7 +7,7 @@ use legsim_model::{Causality, Variability};
 use serde::Deserialize;
 
 use super::{
-    CoSimulationCapabilities, DefaultExperimentInfo, DependencyKind, ModelDescription,
+    CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, ModelDescription,
     ModelVariable, OutputDependencies, ScalarType,
 };
 
@@ -96,6 +96,12 @@ struct RawScalar {
     start: Option<String>,
     #[serde(rename = "@unit")]
     unit: Option<String>,
+    #[serde(rename = "@initial")]
+    initial: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
     #[serde(rename = "Dimension", default)]
     dimensions: Vec<serde::de::IgnoredAny>,
 }
@@ -194,6 +200,9 @@ impl ModelDescription {
                 start: s.start,
                 unit: s.unit,
                 description: s.description,
+                initial: s.initial,
+                min: s.min,
+                max: s.max,
             });
         }
         let index_of = |vr: u32| variables.iter().position(|v| v.value_reference == vr);
@@ -262,6 +271,7 @@ impl ModelDescription {
             }),
             variables,
             outputs,
+            declared: Declared::read(xml).context("modelDescription.xml (FMI 3.0)")?,
         })
     }
 }

@@ -1,6 +1,6 @@
 //! `legsim info FILE.fmu|FILE.ssp`: what an FMU or an SSP system declares, like `fmpy info`.
 //!
-//! For an FMU (any FMI 2.0 FMU, not only this project's): the model's metadata (version,
+//! For an FMU (any FMI 2.0 or FMI 3.0 FMU, not only this project's): the model's metadata (version,
 //! author, copyright, license, generation tool and date, GUID), the interface types it
 //! implements with their capability flags, the platforms it carries binaries for, the default
 //! experiment, and every variable with causality, variability, type, start, unit and range.
@@ -8,22 +8,27 @@
 //! connections, and the parameter sets bound on each element. `--json` prints the same as one
 //! JSON document for scripts.
 //!
-//! The reader is lenient on purpose: it reports what the file declares and does not validate
-//! it (use a validator for that); it only requires `fmiVersion="2.0"`.
+//! An FMU is read through the importer, as the master reads it: the archive in place by
+//! `legsim_import::archive::open` (the unpacker's safety rules), the description by
+//! `ModelDescription::read`, whose `declared` part carries what a report shows beyond what a
+//! master uses (metadata, the interface elements' attributes as written, units, log
+//! categories). The report is lenient where the master is not: an FMU without Co-Simulation,
+//! without a binary for this platform or with Enumeration variables is shown; it does not
+//! validate (use a validator for that). It requires `fmiVersion` 2.0 or 3.x.
 
 use std::collections::BTreeSet;
-use std::fs;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use quick_xml::events::{BytesStart, Event};
+use legsim_import::archive::{self, Limits};
+use legsim_import::description::declared_version;
+use legsim_import::{ModelDescription, ModelVariable};
 use serde::Serialize;
 use serde_json::{Value, json};
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// An FMI 2.0 FMU (`.fmu`), an SSP package (`.ssp`), an unpacked SSP directory or a
+    /// An FMI 2.0 or FMI 3.0 FMU (`.fmu`), an SSP package (`.ssp`), an unpacked SSP directory or a
     /// `SystemStructure.ssd`.
     pub file: PathBuf,
     /// Print one JSON document instead of text.
@@ -108,46 +113,25 @@ pub struct VariableInfo {
     pub description: Option<String>,
 }
 
-fn attributes(e: &BytesStart<'_>) -> Result<Vec<(String, String)>> {
-    e.attributes()
-        .map(|a| {
-            let a = a.context("malformed XML attribute")?;
-            let local = a.key.local_name();
-            let key: &str = local.as_ref();
-            let key = key.to_owned();
-            let value = a
-                .normalized_value(quick_xml::XmlVersion::Implicit1_0)
-                .context("malformed XML attribute value")?
-                .into_owned();
-            Ok((key, value))
-        })
-        .collect()
-}
-
 fn get(attrs: &[(String, String)], key: &str) -> Option<String> {
     attrs.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone())
 }
 
-/// Reads `modelDescription.xml` and the archive layout of an FMU.
+/// Reads `modelDescription.xml` and the archive layout of an FMU, through the importer's
+/// archive reader (the unpacker's safety rules, nothing written to disk) and description.
 pub fn read_fmu(path: &Path) -> Result<FmuInfo> {
-    let file = fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-    let mut zip = zip::ZipArchive::new(std::io::BufReader::new(file))
-        .with_context(|| format!("{} is not a zip archive (an FMU is one)", path.display()))?;
-    let names = zip
-        .file_names()
-        .map(|n| n.map(|n| n.into_owned()))
-        .collect::<Result<Vec<String>, _>>()
-        .with_context(|| format!("{}: unreadable entry names", path.display()))?;
-    let mut xml = String::new();
-    zip.by_name("modelDescription.xml")
-        .with_context(|| format!("{}: no modelDescription.xml at the root", path.display()))?
-        .take(64 << 20)
-        .read_to_string(&mut xml)
+    let mut archive = archive::open(path, Limits::default())
+        .with_context(|| format!("{} is not a readable FMU (a zip archive)", path.display()))?;
+    let bytes = archive
+        .read("modelDescription.xml")
+        .with_context(|| format!("{}: no modelDescription.xml at the root", path.display()))?;
+    let xml = String::from_utf8(bytes)
         .with_context(|| format!("{}: modelDescription.xml is not UTF-8", path.display()))?;
     let mut info = parse_model_description(&xml)
         .with_context(|| format!("{}: modelDescription.xml", path.display()))?;
+    let names = archive.names();
     info.file = path.display().to_string();
-    info.platforms = platforms(&names);
+    info.platforms = platforms(names);
     info.has_documentation = names
         .iter()
         .any(|n| n == "documentation/index.html" || n == "documentation/_main.html");
@@ -171,91 +155,62 @@ fn platforms(names: &[String]) -> Vec<String> {
     set.into_iter().collect()
 }
 
-/// Parses the parts of an FMI 2.0 `modelDescription.xml` that `legsim info` reports.
+/// Reads an FMI 2.0 or FMI 3.0 `modelDescription.xml` through [`ModelDescription::read`] into
+/// what `legsim info` reports; other versions are refused before parsing.
 pub fn parse_model_description(xml: &str) -> Result<FmuInfo> {
-    let mut reader = quick_xml::Reader::from_str(xml);
-    let mut info = FmuInfo::default();
-    let mut stack: Vec<String> = Vec::new();
-    let mut root_seen = false;
-    loop {
-        let event = reader
-            .read_event()
-            .with_context(|| format!("malformed XML at byte {}", reader.buffer_position()))?;
-        let (e, empty) = match &event {
-            Event::Start(e) => (e, false),
-            Event::Empty(e) => (e, true),
-            Event::End(_) => {
-                stack.pop();
-                continue;
-            }
-            Event::Eof => break,
-            _ => continue,
-        };
-        let local = e.local_name();
-        let name: &str = local.as_ref();
-        let name = name.to_owned();
-        let attrs = attributes(e)?;
-        let parent = stack.last().map(String::as_str).unwrap_or("");
-        match (parent, name.as_str()) {
-            ("", "fmiModelDescription") => {
-                root_seen = true;
-                info.fmi_version = get(&attrs, "fmiVersion").unwrap_or_default();
-                if info.fmi_version != "2.0" {
-                    bail!(
-                        "fmiVersion {:?}: legsim info reads FMI 2.0 FMUs only",
-                        info.fmi_version
-                    );
-                }
-                info.model_name = get(&attrs, "modelName").unwrap_or_default();
-                info.guid = get(&attrs, "guid").unwrap_or_default();
-                info.description = get(&attrs, "description");
-                info.version = get(&attrs, "version");
-                info.author = get(&attrs, "author");
-                info.copyright = get(&attrs, "copyright");
-                info.license = get(&attrs, "license");
-                info.generation_tool = get(&attrs, "generationTool");
-                info.generation_date_and_time = get(&attrs, "generationDateAndTime");
-                info.variable_naming_convention = get(&attrs, "variableNamingConvention");
-                info.number_of_event_indicators = get(&attrs, "numberOfEventIndicators");
-            }
-            ("", other) => bail!("root element <{other}>, expected <fmiModelDescription>"),
-            ("fmiModelDescription", "CoSimulation") => info.co_simulation = Some(attrs),
-            ("fmiModelDescription", "ModelExchange") => info.model_exchange = Some(attrs),
-            ("fmiModelDescription", "DefaultExperiment") => info.default_experiment = attrs,
-            ("UnitDefinitions", "Unit") => info.units.extend(get(&attrs, "name")),
-            ("LogCategories", "Category") => info.log_categories.extend(get(&attrs, "name")),
-            ("ModelVariables", "ScalarVariable") => info.variables.push(VariableInfo {
-                name: get(&attrs, "name").unwrap_or_default(),
-                value_reference: get(&attrs, "valueReference").unwrap_or_default(),
-                causality: get(&attrs, "causality").unwrap_or_else(|| "local".into()),
-                variability: get(&attrs, "variability").unwrap_or_else(|| "continuous".into()),
-                initial: get(&attrs, "initial"),
-                description: get(&attrs, "description"),
-                ..VariableInfo::default()
-            }),
-            (
-                "ScalarVariable",
-                ty @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration"),
-            ) => {
-                if let Some(var) = info.variables.last_mut() {
-                    var.var_type = ty.to_string();
-                    var.start = get(&attrs, "start");
-                    var.unit = get(&attrs, "unit");
-                    var.min = get(&attrs, "min");
-                    var.max = get(&attrs, "max");
-                }
-            }
-            ("Derivatives", "Unknown") => info.continuous_states += 1,
-            _ => {}
-        }
-        if !empty {
-            stack.push(name);
-        }
+    let version = declared_version(xml).unwrap_or_default();
+    if version != "2.0" && !version.starts_with("3.") {
+        bail!("fmiVersion {version:?}: legsim info reads FMI 2.0 and FMI 3.0 FMUs only");
     }
-    if !root_seen {
-        bail!("no <fmiModelDescription> element");
+    Ok(fmu_info(ModelDescription::read(xml)?))
+}
+
+/// The report of a description (the archive's parts are the caller's).
+fn fmu_info(md: ModelDescription) -> FmuInfo {
+    let variables = md
+        .variables
+        .iter()
+        .map(|v| variable_info(v, &md.fmi_version))
+        .collect();
+    let d = md.declared;
+    FmuInfo {
+        fmi_version: md.fmi_version,
+        model_name: md.model_name,
+        guid: md.guid,
+        description: md.description,
+        generation_tool: md.generation_tool,
+        version: d.version,
+        author: d.author,
+        copyright: d.copyright,
+        license: d.license,
+        generation_date_and_time: d.generation_date_and_time,
+        variable_naming_convention: d.variable_naming_convention,
+        number_of_event_indicators: d.number_of_event_indicators,
+        co_simulation: d.co_simulation,
+        model_exchange: d.model_exchange,
+        default_experiment: d.default_experiment,
+        units: d.units,
+        log_categories: d.log_categories,
+        continuous_states: d.continuous_states,
+        variables,
+        ..FmuInfo::default()
     }
-    Ok(info)
+}
+
+fn variable_info(v: &ModelVariable, fmi_version: &str) -> VariableInfo {
+    VariableInfo {
+        name: v.name.clone(),
+        value_reference: v.value_reference.to_string(),
+        causality: v.causality_name().to_string(),
+        variability: v.variability_name().to_string(),
+        initial: v.initial.clone(),
+        var_type: v.scalar_type.element_name(fmi_version).to_string(),
+        start: v.start.clone(),
+        unit: v.unit.clone(),
+        min: v.min.clone(),
+        max: v.max.clone(),
+        description: v.description.clone(),
+    }
 }
 
 fn flag_list(attrs: &[(String, String)]) -> String {
@@ -661,8 +616,61 @@ mod tests {
         let v1 = MD.replace("fmiVersion=\"2.0\"", "fmiVersion=\"1.0\"");
         let e = parse_model_description(&v1).unwrap_err().to_string();
         assert!(e.contains("\"1.0\"") && e.contains("FMI 2.0"), "{e}");
+        let v4 = MD.replace("fmiVersion=\"2.0\"", "fmiVersion=\"4.0\"");
+        assert!(parse_model_description(&v4).is_err());
         assert!(parse_model_description("<fmiModelDescriptio/>").is_err());
         assert!(parse_model_description("<a><b></a>").is_err());
+    }
+
+    const MD3: &str = r#"<fmiModelDescription fmiVersion="3.0" modelName="T" instantiationToken="{t}"
+      author="me" version="1.2">
+  <CoSimulation modelIdentifier="T" canGetAndSetFMUState="true"/>
+  <DefaultExperiment stopTime="2.0"/>
+  <ModelVariables>
+    <Float64 name="x" valueReference="7" causality="output" initial="exact" start="1" min="-5"/>
+    <Float64 name="der(x)" valueReference="8" derivative="7"/>
+    <Int32 name="n" valueReference="9" causality="parameter" variability="fixed" max="3"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="7"/>
+    <ContinuousStateDerivative valueReference="8"/>
+    <EventIndicator valueReference="7"/>
+  </ModelStructure>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn reads_an_fmi3_description_with_its_own_type_names() {
+        let info = parse_model_description(MD3).unwrap();
+        assert_eq!(
+            (info.fmi_version.as_str(), info.guid.as_str()),
+            ("3.0", "{t}")
+        );
+        assert_eq!(info.version.as_deref(), Some("1.2"));
+        assert_eq!(
+            info.co_simulation.as_deref(),
+            Some(
+                &[
+                    ("modelIdentifier".into(), "T".into()),
+                    ("canGetAndSetFMUState".into(), "true".into())
+                ][..]
+            )
+        );
+        assert_eq!(info.default_experiment, [("stopTime".into(), "2.0".into())]);
+        assert_eq!(info.continuous_states, 1);
+        assert_eq!(info.number_of_event_indicators.as_deref(), Some("1"));
+        let types: Vec<_> = info.variables.iter().map(|v| v.var_type.as_str()).collect();
+        assert_eq!(types, ["Float64", "Float64", "Int32"]);
+        let x = &info.variables[0];
+        assert_eq!(
+            (
+                x.value_reference.as_str(),
+                x.initial.as_deref(),
+                x.min.as_deref()
+            ),
+            ("7", Some("exact"), Some("-5"))
+        );
+        assert_eq!(info.variables[2].max.as_deref(), Some("3"));
+        assert!(fmu_text(&info).contains("Float64"));
     }
 
     #[test]

@@ -1,0 +1,236 @@
+//! [`Declared`]: what a `modelDescription.xml` declares beyond what a master uses, read as
+//! written in a second pass over the text. The elements and attributes read here have the same
+//! names in FMI 2.0 and FMI 3.0, so one reader serves both versions.
+
+use std::fmt;
+
+use serde::Deserialize;
+use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
+
+use super::Declared;
+
+#[derive(Deserialize)]
+struct RawDeclared {
+    #[serde(rename = "@version")]
+    version: Option<String>,
+    #[serde(rename = "@author")]
+    author: Option<String>,
+    #[serde(rename = "@copyright")]
+    copyright: Option<String>,
+    #[serde(rename = "@license")]
+    license: Option<String>,
+    #[serde(rename = "@generationDateAndTime")]
+    generation_date_and_time: Option<String>,
+    #[serde(rename = "@variableNamingConvention")]
+    variable_naming_convention: Option<String>,
+    #[serde(rename = "@numberOfEventIndicators")]
+    number_of_event_indicators: Option<String>,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: Option<Attributes>,
+    #[serde(rename = "ModelExchange")]
+    model_exchange: Option<Attributes>,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: Option<Attributes>,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: Option<RawUnits>,
+    #[serde(rename = "LogCategories")]
+    log_categories: Option<RawCategories>,
+    #[serde(rename = "ModelStructure")]
+    model_structure: Option<RawStructure>,
+}
+
+#[derive(Deserialize)]
+struct Named {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawUnits {
+    #[serde(rename = "Unit", default)]
+    units: Vec<Named>,
+}
+
+#[derive(Deserialize)]
+struct RawCategories {
+    #[serde(rename = "Category", default)]
+    categories: Vec<Named>,
+}
+
+#[derive(Deserialize)]
+struct RawStructure {
+    #[serde(rename = "$value", default)]
+    items: Vec<RawStructureItem>,
+}
+
+/// The `ModelStructure` children counted here: FMI 2.0's `Derivatives` list, FMI 3.0's
+/// `ContinuousStateDerivative` and `EventIndicator` elements.
+#[derive(Deserialize)]
+enum RawStructureItem {
+    Derivatives(RawUnknowns),
+    ContinuousStateDerivative(IgnoredAny),
+    EventIndicator(IgnoredAny),
+    #[serde(other)]
+    Other,
+}
+
+#[derive(Deserialize)]
+struct RawUnknowns {
+    #[serde(rename = "Unknown", default)]
+    unknowns: Vec<IgnoredAny>,
+}
+
+/// An element's attributes as written, in document order (local names: a namespace prefix is
+/// dropped); its children and text are skipped.
+struct Attributes(Vec<(String, String)>);
+
+impl<'de> Deserialize<'de> for Attributes {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_map(AttributesVisitor)
+    }
+}
+
+struct AttributesVisitor;
+
+impl<'de> Visitor<'de> for AttributesVisitor {
+    type Value = Attributes;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an element with attributes")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Attributes, A::Error> {
+        let mut attributes = Vec::new();
+        while let Some(key) = map.next_key::<String>()? {
+            match key.strip_prefix('@') {
+                Some(name) => {
+                    let local = name.rsplit(':').next().unwrap_or(name).to_owned();
+                    attributes.push((local, map.next_value::<String>()?));
+                }
+                None => {
+                    map.next_value::<IgnoredAny>()?;
+                }
+            }
+        }
+        Ok(Attributes(attributes))
+    }
+}
+
+fn names(list: Vec<Named>) -> Vec<String> {
+    list.into_iter().filter_map(|n| n.name).collect()
+}
+
+/// (continuous states, FMI 3.0 event indicators) counted in the `ModelStructure` items.
+fn structure_counts(items: &[RawStructureItem]) -> (usize, usize) {
+    let mut counts = (0, 0);
+    for item in items {
+        match item {
+            RawStructureItem::Derivatives(d) => counts.0 += d.unknowns.len(),
+            RawStructureItem::ContinuousStateDerivative(_) => counts.0 += 1,
+            RawStructureItem::EventIndicator(_) => counts.1 += 1,
+            RawStructureItem::Other => {}
+        }
+    }
+    counts
+}
+
+impl Declared {
+    /// Reads the declared parts of a `modelDescription.xml` of either version.
+    pub(super) fn read(xml: &str) -> Result<Declared, quick_xml::DeError> {
+        let raw: RawDeclared = quick_xml::de::from_str(xml)?;
+        let items = raw.model_structure.map(|s| s.items).unwrap_or_default();
+        let (continuous_states, event_indicators) = structure_counts(&items);
+        let counted_indicators = (event_indicators > 0).then(|| event_indicators.to_string());
+        Ok(Declared {
+            version: raw.version,
+            author: raw.author,
+            copyright: raw.copyright,
+            license: raw.license,
+            generation_date_and_time: raw.generation_date_and_time,
+            variable_naming_convention: raw.variable_naming_convention,
+            number_of_event_indicators: raw.number_of_event_indicators.or(counted_indicators),
+            co_simulation: raw.co_simulation.map(|a| a.0),
+            model_exchange: raw.model_exchange.map(|a| a.0),
+            default_experiment: raw.default_experiment.map(|a| a.0).unwrap_or_default(),
+            units: names(raw.unit_definitions.map(|u| u.units).unwrap_or_default()),
+            log_categories: names(raw.log_categories.map(|c| c.categories).unwrap_or_default()),
+            continuous_states,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::ModelDescription;
+
+    const MD: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}"
+    xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" version="2" author="a &amp; b"
+    numberOfEventIndicators="3">
+  <ModelExchange modelIdentifier="ME" completedIntegratorStepNotNeeded="true"/>
+  <CoSimulation modelIdentifier="CS" canHandleVariableCommunicationStepSize="1"
+      xsi:foo="bar"><SourceFiles><File name="m.c"/></SourceFiles></CoSimulation>
+  <UnitDefinitions><Unit name="m"><BaseUnit m="1"/></Unit><Unit name="s"/></UnitDefinitions>
+  <LogCategories><Category name="logAll"/></LogCategories>
+  <DefaultExperiment stopTime="3.0" startTime="0.0"/>
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="0" initial="exact"><Real start="1" min="0" max="2"/></ScalarVariable>
+    <ScalarVariable name="der(x)" valueReference="1"><Real derivative="1"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure><Derivatives><Unknown index="2"/></Derivatives></ModelStructure>
+</fmiModelDescription>"#;
+
+    fn pairs(list: &[(&str, &str)]) -> Vec<(String, String)> {
+        list.iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn attributes_are_kept_as_written_in_document_order() {
+        let md = ModelDescription::parse(MD).unwrap();
+        let d = &md.declared;
+        assert_eq!(
+            (d.version.as_deref(), d.author.as_deref()),
+            (Some("2"), Some("a & b"))
+        );
+        assert_eq!(d.number_of_event_indicators.as_deref(), Some("3"));
+        let cs = [
+            ("modelIdentifier", "CS"),
+            ("canHandleVariableCommunicationStepSize", "1"),
+            ("foo", "bar"),
+        ];
+        assert_eq!(d.co_simulation, Some(pairs(&cs)));
+        let me = [
+            ("modelIdentifier", "ME"),
+            ("completedIntegratorStepNotNeeded", "true"),
+        ];
+        assert_eq!(d.model_exchange, Some(pairs(&me)));
+        let experiment = [("stopTime", "3.0"), ("startTime", "0.0")];
+        assert_eq!(d.default_experiment, pairs(&experiment));
+        assert_eq!(
+            (d.units.clone(), d.log_categories.clone()),
+            (vec!["m".into(), "s".into()], vec!["logAll".into()])
+        );
+        assert_eq!(d.continuous_states, 1);
+        let x = &md.variables[0];
+        assert_eq!(
+            (x.initial.as_deref(), x.min.as_deref(), x.max.as_deref()),
+            (Some("exact"), Some("0"), Some("2"))
+        );
+        // The master's view is unchanged: the typed capabilities are still read.
+        assert!(
+            md.co_simulation
+                .unwrap()
+                .can_handle_variable_communication_step_size
+        );
+    }
+
+    #[test]
+    fn a_description_without_the_optional_parts_declares_nothing() {
+        let md = ModelDescription::parse(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"><ModelVariables/></fmiModelDescription>"#,
+        )
+        .unwrap();
+        assert_eq!(md.declared, super::Declared::default());
+    }
+}
