@@ -12,9 +12,6 @@ pub mod params;
 pub mod recorder;
 pub mod ssp;
 
-/// The importer's FMU of either version and its FMI 2.0 FMU (`legsim-import`), where the
-/// master and the tools have always found them.
-pub use legsim_import::{component, fmu};
 pub use master::{
     Coupling, MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, Rollback, RunOptions, RunSummary,
     check_assignments, check_options, run, run_to_file, run_to_output,

@@ -19,9 +19,9 @@ use anyhow::{Context, Result};
 use legsim_import::InstanceOptions;
 
 // FMI 2.0 and FMI 3.0 components alike (dispatch on fmiVersion).
-use crate::component::Instance;
 use crate::recorder::Recorder;
 use crate::ssp::{Package, SystemStructure};
+use legsim_import::component::Instance;
 
 mod assignments;
 mod buffers;

@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use legsim_cosim::Package;
-use legsim_cosim::archive::{Limits, unpack};
-use legsim_cosim::fmu::Fmu;
+use legsim_import::archive::{Limits, unpack};
+use legsim_import::fmu::Fmu;
 use zip::write::SimpleFileOptions;
 
 /// The tests look at the temporary directory's `legsim-*` entries, so they run one by one.

@@ -8,9 +8,9 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use legsim_cosim::fmu::Fmu;
 use legsim_import::InstanceOptions;
 use legsim_import::fmi2::Instance;
+use legsim_import::fmu::Fmu;
 
 fn fmu_dir() -> PathBuf {
     std::env::var_os("LEGSIM_FMU_DIR")

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use fmi2::{Model, VecLogger};
 use impedance_controller::{Controller, paper_set, vr};
-use legsim_cosim::fmu::Fmu;
 use legsim_import::InstanceOptions;
+use legsim_import::fmu::Fmu;
 
 /// The packaged FMU of `tests/run` (LEGSIM_FMU_DIR), or one built and packed for this test.
 fn controller_fmu(dir: &std::path::Path) -> PathBuf {

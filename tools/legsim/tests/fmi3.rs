@@ -124,7 +124,7 @@ fn fmi3_instance_refuses_a_wrong_token_by_name() {
         return;
     };
     let fmu_path = fmi3.with_file_name("ImpedanceController.fmu");
-    let mut fmu = legsim_cosim::component::Fmu::open(&fmu_path).expect("open FMI 3.0 FMU");
+    let mut fmu = legsim_import::Fmu::open(&fmu_path).expect("open FMI 3.0 FMU");
     assert_eq!(fmu.fmi_major_version(), 3);
     fmu.description.guid = "{not-the-token}".into();
     let error = match fmu.instantiate("c", &legsim_import::InstanceOptions::default()) {

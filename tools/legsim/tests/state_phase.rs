@@ -12,9 +12,9 @@ use std::path::{Path, PathBuf};
 
 use fmi2::Variability;
 use impedance_controller::Controller;
-use legsim_cosim::fmu::Fmu;
 use legsim_import::InstanceOptions;
 use legsim_import::fmi2::Instance;
+use legsim_import::fmu::Fmu;
 use prosthesis_plant::Plant;
 
 const H: f64 = 1e-3;

@@ -293,7 +293,7 @@ fn tune_improves_on_its_start_within_the_bounds() {
     // Bound in the SSD as an alternative parameter set, tuned_controller.ssv gives the
     // metrics of the best parameters given on the command line.
     let unpacked =
-        legsim_cosim::archive::unpack(Path::new(ssp), legsim_cosim::archive::Limits::default())
+        legsim_import::archive::unpack(Path::new(ssp), legsim_import::archive::Limits::default())
             .unwrap();
     let root = unpacked.path();
     fs::copy(

@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use legsim_cosim::Package;
-use legsim_cosim::archive::{self, Limits, Unpacked};
+use legsim_import::archive::{self, Limits, Unpacked};
 
 /// The per-worker packages of one system.
 #[derive(Debug)]

@@ -9,9 +9,9 @@ use legsim_import::{ModelDescription, ModelVariable};
 use super::RunOptions;
 use super::buffers::{Kind, kind_of};
 use super::members::{Member, member_index, open_members};
-use crate::component::Instance;
 use crate::params::{self, Assignment};
 use crate::ssp::{Package, ParameterValue, SystemStructure};
+use legsim_import::component::Instance;
 
 fn integer_value(a: &Assignment) -> Result<i32> {
     let v = match &a.value {

@@ -5,8 +5,8 @@ use anyhow::Result;
 use legsim_import::Component;
 use legsim_import::{CallError, ModelVariable, ScalarType};
 
-use crate::component::Instance;
 use crate::recorder::Cell;
+use legsim_import::component::Instance;
 
 /// Value references and values of one type group, for batched get/set calls.
 #[derive(Debug, Default)]

@@ -7,8 +7,8 @@ use std::sync::Arc;
 use anyhow::{Context, Result, anyhow, bail};
 use legsim_import::{ModelDescription, ModelVariable};
 
-use crate::component::Fmu;
 use crate::ssp::Package;
+use legsim_import::component::Fmu;
 
 /// An instance with what the master knows about it.
 pub(super) struct Member {

@@ -8,8 +8,8 @@ use legsim_import::CallError;
 use super::buffers::{Buffers, Kind, Slot, kind_of};
 use super::members::{Member, member_index};
 use super::stages::{Link, Stage};
-use crate::component::Instance;
 use crate::recorder::Cell;
+use legsim_import::component::Instance;
 
 /// Where a recorded column's value is after the coupling at `t`.
 #[derive(Debug, Clone, Copy)]

@@ -8,8 +8,8 @@ use legsim_import::CallError;
 use super::Coupling;
 use super::buffers::{Buffers, Kind, Slot, kind_of};
 use super::members::{Member, member_index};
-use crate::component::Instance;
 use crate::ssp::SystemStructure;
+use legsim_import::component::Instance;
 
 /// One resolved connection: from a slot of the stage's reads of one instance to a slot of the
 /// stage's writes of another.

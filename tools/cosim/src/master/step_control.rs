@@ -21,8 +21,8 @@ use super::buffers::Kind;
 use super::members::Member;
 use super::progress::Progress;
 use super::stages::{Link, Stage, couple, link_name};
-use crate::component::Instance;
 use crate::recorder::Recorder;
+use legsim_import::component::Instance;
 
 /// Options of step rejection and rollback.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
