@@ -11,55 +11,75 @@ pub const N_COEFFICIENTS: usize = 9;
 /// Most equilibrium sections; `section_end` has one entry fewer (the last section ends at 1).
 pub const MAX_SECTIONS: usize = 4;
 
-/// Everything the law needs besides the phase and the measured joint state.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct LawParameters {
-    /// Stance stiffness polynomial, indexed by power.
-    pub k: [f64; N_COEFFICIENTS],
-    /// Stance damping polynomial, indexed by power.
-    pub d: [f64; N_COEFFICIENTS],
-    /// Gait fraction where stance (the polynomials) ends and the swing constants `k[0]`, `d[0]`
-    /// take over.
-    pub stance_end: f64,
-    /// Number of equilibrium sections in use, 1..=4.
-    pub n_sections: usize,
-    /// End of section `j` for `j < n_sections - 1`; later entries are unused.
-    pub section_end: [f64; MAX_SECTIONS - 1],
-    /// Equilibrium angle of section `j` (rad); entries `>= n_sections` are unused.
-    pub theta_eq: [f64; MAX_SECTIONS],
-    pub alpha: f64,
-    pub beta: f64,
-    pub gamma: f64,
-    /// Symmetric limit of the commanded torque (N.m).
-    pub torque_limit: f64,
-    /// Width (gait fraction) of the smooth equilibrium transition centred on each interior
-    /// section end; 0 (the default) is the paper's jump. See [`equilibrium_angle`].
-    #[serde(default)]
-    pub eq_blend: f64,
+legsim_model::parameters! {
+    /// Everything the law needs besides the phase and the measured joint state. Each scalar
+    /// states its default (the paper's tuned Set B) and its FMI declaration here; the
+    /// coefficient and section arrays are declared element by element in
+    /// [`crate::variables`] (FMI 2.0 has no arrays).
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+    pub struct LawParameters: SET_B_TUNED {
+        /// Stance stiffness polynomial, indexed by power (the paper's Table I, reordered from
+        /// highest power first).
+        pub k: [f64; N_COEFFICIENTS] =
+            [0.32, 199.97, -3424.51, 17340.71, -19977.92, 0.0, 0.0, 0.0, 0.0],
+        /// Stance damping polynomial, indexed by power (Table I).
+        pub d: [f64; N_COEFFICIENTS] = [0.12, 31.21, -158.46, 261.35, -140.21, 0.0, 0.0, 0.0, 0.0],
+        /// Gait fraction where stance (the polynomials) ends and the swing constants `k[0]`, `d[0]`
+        /// take over.
+        pub stance_end: f64 = 0.63 => 29, Tunable
+            .description("end of stance as a gait fraction, in (0, 1]: the polynomials apply for s < stance_end, k[0] and d[0] after")
+            .min(0.0)
+            .max(1.0)
+            .above(0.0),
+        /// Number of equilibrium sections in use, 1..=4 (Table III).
+        pub n_sections: usize = 3,
+        /// End of section `j` for `j < n_sections - 1`; later entries are unused (Table III).
+        pub section_end: [f64; MAX_SECTIONS - 1] = [0.40, 0.63, 1.0],
+        /// Equilibrium angle of section `j` (rad); entries `>= n_sections` are unused (Table IV).
+        pub theta_eq: [f64; MAX_SECTIONS] = [-0.1745, -0.2617, 0.0, 0.0],
+        /// Stiffness scale (Section III-B).
+        pub alpha: f64 = 0.5 => 30, Tunable
+            .description("stiffness scale: K = max(alpha P_k + gamma, 0), >= 0")
+            .min(0.0)
+            .max(SCALE_LIMIT),
+        /// Damping scale (Section III-B).
+        pub beta: f64 = 0.166 => 31, Tunable
+            .description("damping scale: D = max(beta P_d, 0), >= 0")
+            .min(0.0)
+            .max(SCALE_LIMIT),
+        /// Constant stiffness offset (Section III-B).
+        pub gamma: f64 = 20.0 => 32, Tunable
+            .description("constant stiffness offset: K = max(alpha P_k + gamma, 0)")
+            .min(-GAMMA_LIMIT)
+            .max(GAMMA_LIMIT),
+        /// Symmetric limit of the commanded torque (N.m).
+        pub torque_limit: f64 = DEFAULT_TORQUE_LIMIT => 33, Tunable
+            .description("symmetric saturation of ankle_torque, > 0")
+            .unit("N.m")
+            .min(0.0)
+            .above(0.0),
+        /// Width (gait fraction) of the smooth equilibrium transition centred on each interior
+        /// section end; 0 (the default) is the paper's jump. See [`equilibrium_angle`].
+        #[serde(default)]
+        pub eq_blend: f64 = 0.0 => 47, Tunable
+            .description("width (gait fraction) of a smooth (C1, smoothstep) transition of theta_eq centred on each interior section end, limited to half of each adjoining section; 0 = the paper's jump")
+            .min(0.0)
+            .max(MAX_EQ_BLEND),
+    }
 }
 
 /// Default torque limit (N.m); see the crate README for the reasoning.
 pub const DEFAULT_TORQUE_LIMIT: f64 = 150.0;
 
-impl LawParameters {
-    /// The paper's tuned Set B (Tables I, III, IV and Section III-B), coefficients reordered
-    /// from the paper's highest-power-first tables to power index.
-    pub const SET_B_TUNED: LawParameters = LawParameters {
-        k: [
-            0.32, 199.97, -3424.51, 17340.71, -19977.92, 0.0, 0.0, 0.0, 0.0,
-        ],
-        d: [0.12, 31.21, -158.46, 261.35, -140.21, 0.0, 0.0, 0.0, 0.0],
-        stance_end: 0.63,
-        n_sections: 3,
-        section_end: [0.40, 0.63, 1.0],
-        theta_eq: [-0.1745, -0.2617, 0.0, 0.0],
-        alpha: 0.5,
-        beta: 0.166,
-        gamma: 20.0,
-        torque_limit: DEFAULT_TORQUE_LIMIT,
-        eq_blend: 0.0,
-    };
-}
+// Bounds that keep K and D finite for every admissible parameter value: on s in [0, 1],
+// |P(s)| <= 9 * COEFFICIENT_LIMIT, so |K| <= SCALE_LIMIT * 9e7 + GAMMA_LIMIT < 1e11. They sit
+// orders of magnitude beyond the paper's values (|k_i| <= 3e4, alpha <= 1, gamma = 20).
+/// Bound of every polynomial coefficient `|k[i]|`, `|d[i]|`.
+pub const COEFFICIENT_LIMIT: f64 = 1e7;
+/// Bound of `alpha` and `beta`.
+pub const SCALE_LIMIT: f64 = 1e3;
+/// Bound of `|gamma|`.
+pub const GAMMA_LIMIT: f64 = 1e5;
 
 impl Default for LawParameters {
     fn default() -> Self {

@@ -14,31 +14,43 @@ use serde::{Deserialize, Serialize};
 /// Time comparisons within this distance (s) count as reached (see `law::PHASE_SNAP`).
 pub const TIME_SNAP: f64 = 1e-9;
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PhaseParameters {
-    /// Duration of one stride (s).
-    pub stride_period: f64,
-    /// Heel force that marks heel strike (N).
-    pub heel_strike_threshold: f64,
-    /// Re-arming needs the force below `threshold - hysteresis` (N).
-    pub heel_strike_hysteresis: f64,
-    /// Shortest time between a heel strike and re-arming (s).
-    pub refractory_time: f64,
-    /// A stride counts as missed once the raw phase passes `1 + missed_strike_margin`
-    /// without a heel strike (fraction of a stride).
-    pub missed_strike_margin: f64,
+legsim_model::parameters! {
+    /// The time-based phase and the heel-strike detector; the crate README gives the reasoning
+    /// for each default.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+    pub struct PhaseParameters: DEFAULT {
+        /// Duration of one stride (s).
+        pub stride_period: f64 = 1.3 => 42, Tunable
+            .description("duration of one stride for the time-based phase, > 0")
+            .unit("s")
+            .min(0.0)
+            .above(0.0),
+        /// Heel force that marks heel strike (N).
+        pub heel_strike_threshold: f64 = 50.0 => 43, Tunable
+            .description("heel force that marks heel strike, > 0")
+            .unit("N")
+            .min(0.0)
+            .above(0.0),
+        /// Re-arming needs the force below `threshold - hysteresis` (N).
+        pub heel_strike_hysteresis: f64 = 20.0 => 44, Tunable
+            .description("the detector re-arms only below heel_strike_threshold - heel_strike_hysteresis; >= 0 and < heel_strike_threshold")
+            .unit("N")
+            .min(0.0),
+        /// Shortest time between a heel strike and re-arming (s).
+        pub refractory_time: f64 = 0.3 => 45, Tunable
+            .description("the detector re-arms no earlier than this after a heel strike (contact bounces); >= 0 and < stride_period")
+            .unit("s")
+            .min(0.0),
+        /// A stride counts as missed once the raw phase passes `1 + missed_strike_margin`
+        /// without a heel strike (fraction of a stride).
+        pub missed_strike_margin: f64 = 0.1 => 46, Tunable
+            .description("a stride counts as missed when the raw phase passes n + missed_strike_margin without a heel strike; in [0, 1]")
+            .min(0.0)
+            .max(1.0),
+    }
 }
 
 impl PhaseParameters {
-    /// Defaults; the crate README gives the reasoning for each.
-    pub const DEFAULT: PhaseParameters = PhaseParameters {
-        stride_period: 1.3,
-        heel_strike_threshold: 50.0,
-        heel_strike_hysteresis: 20.0,
-        refractory_time: 0.3,
-        missed_strike_margin: 0.1,
-    };
-
     fn rearm_level(&self) -> f64 {
         self.heel_strike_threshold - self.heel_strike_hysteresis
     }

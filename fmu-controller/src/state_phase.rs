@@ -25,7 +25,7 @@
 //!
 //! Plain data and `core` f64 arithmetic (`atan2`) only.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use serde::{Deserialize, Serialize};
 
@@ -45,23 +45,30 @@ pub const MIN_AMPLITUDE: f64 = 0.02;
 /// Knots of the learned map from the portrait's raw phase to the stride fraction.
 pub const MAP_BINS: usize = 24;
 
-/// The parameters: the first stride's normalisation.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ThighPhaseParameters {
-    /// Mid-range of the thigh angle (rad) until the first stride has been measured.
-    pub thigh_center: f64,
-    /// Half-range of the thigh angle (rad) until then.
-    pub thigh_amplitude: f64,
-    /// Mean of the thigh angle over a stride (rad) until then.
-    pub thigh_mean: f64,
-}
-
-impl ThighPhaseParameters {
-    pub const DEFAULT: ThighPhaseParameters = ThighPhaseParameters {
-        thigh_center: WINTER_THIGH_CENTER,
-        thigh_amplitude: WINTER_THIGH_AMPLITUDE,
-        thigh_mean: WINTER_THIGH_MEAN,
-    };
+legsim_model::parameters! {
+    /// The parameters: the first stride's normalisation (fixed: the estimator starts with them).
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+    pub struct ThighPhaseParameters: DEFAULT {
+        /// Mid-range of the thigh angle (rad) until the first stride has been measured.
+        pub thigh_center: f64 = WINTER_THIGH_CENTER => 50, Fixed
+            .description("mid-range of thigh_angle over a stride for the first stride of phase_mode = 1 (then measured every stride); default Winter's stride")
+            .unit("rad")
+            .min(0.0)
+            .max(PI),
+        /// Half-range of the thigh angle (rad) until then.
+        pub thigh_amplitude: f64 = WINTER_THIGH_AMPLITUDE => 51, Fixed
+            .description("half-range of thigh_angle over a stride for the first stride of phase_mode = 1 (then measured), > 0; default Winter's stride")
+            .unit("rad")
+            .min(0.0)
+            .max(FRAC_PI_2)
+            .above(0.0),
+        /// Mean of the thigh angle over a stride (rad) until then.
+        pub thigh_mean: f64 = WINTER_THIGH_MEAN => 52, Fixed
+            .description("mean of thigh_angle over a stride (the integrand's offset) for the first stride of phase_mode = 1 (then measured); default Winter's stride")
+            .unit("rad")
+            .min(0.0)
+            .max(PI),
+    }
 }
 
 impl Default for ThighPhaseParameters {

@@ -7,18 +7,16 @@ use std::sync::LazyLock;
 
 use legsim_model::{
     Causality::{Input, Output, Parameter},
-    DefaultExperiment, ModelInfo,
+    DefaultExperiment, HasParameters, ModelInfo,
     Variability::{Continuous, Discrete, Fixed, Tunable},
-    Variable,
+    Variable, in_value_reference_order, placed_from,
 };
 
 use crate::controller::{Controller, PhaseMode};
 use crate::doc::DOCUMENTATION_HTML;
-use crate::law::{LawParameters, MAX_EQ_BLEND, MAX_SECTIONS};
+use crate::law::{COEFFICIENT_LIMIT, LawParameters, MAX_SECTIONS};
 use crate::phase::PhaseParameters;
-use crate::state_phase::{
-    WINTER_THIGH_AMPLITUDE, WINTER_THIGH_AT_STRIKE, WINTER_THIGH_CENTER, WINTER_THIGH_MEAN,
-};
+use crate::state_phase::{ThighPhaseParameters, WINTER_THIGH_AT_STRIKE};
 
 /// Value references of the inputs and outputs (the order of [`INFO`]).
 pub mod vr {
@@ -33,6 +31,10 @@ pub mod vr {
     pub const MISSED_STRIKES: u32 = 8;
     pub const CLAMPING_ACTIVE: u32 = 9;
     pub const TORQUE_SATURATED: u32 = 10;
+    /// The first stiffness and damping coefficients, `k[0]` and `d[0]`.
+    pub const K0: u32 = 11;
+    pub const D0: u32 = 20;
+    pub const N_SECTIONS: u32 = 34;
     /// Beyond the paper, after the paper's parameters.
     pub const EQ_BLEND: u32 = 47;
     pub const PHASE_MODE: u32 = 48;
@@ -55,7 +57,6 @@ const ALL_INPUTS: &[&str] = &["ankle_angle", "ankle_velocity", "heel_force", "th
 /// state-based phase (phase_mode = 1; with the default time-based phase it has no effect).
 const HEEL_FORCE_ONLY: &[&str] = &["heel_force", "thigh_angle"];
 const B: LawParameters = LawParameters::SET_B_TUNED;
-const P: PhaseParameters = PhaseParameters::DEFAULT;
 
 pub static INFO: LazyLock<ModelInfo<Controller>> = LazyLock::new(|| ModelInfo {
     model_identifier: "ImpedanceController",
@@ -88,23 +89,52 @@ pub static INFO: LazyLock<ModelInfo<Controller>> = LazyLock::new(|| ModelInfo {
     variables: declaration(),
 });
 
+/// Every variable at its value reference. The paper's variables come first, in the paper's
+/// order; those beyond it (issue #9 on) are appended, so no earlier reference moves. The
+/// parameter blocks declare their scalars themselves (`LawParameters`, `PhaseParameters`,
+/// `ThighPhaseParameters`, each with its references); the rest is declared here.
 fn declaration() -> Vec<Variable<Controller>> {
-    let mut v = Vec::with_capacity(64);
-    v.extend(inputs());
-    v.extend(outputs());
-    v.extend(stiffness_coefficients());
-    v.extend(damping_coefficients());
-    v.extend(law_parameters());
-    v.extend(equilibrium_parameters());
-    v.extend(phase_parameters());
-    // Beyond the paper (issue #9), appended so the paper's value references stay as they were;
-    // every default reproduces the paper's behaviour.
-    v.push(eq_blend());
-    v.extend(state_phase_variables());
-    v
+    let mut v: Vec<(u32, Variable<Controller>)> = Vec::with_capacity(64);
+    v.extend(placed_from(vr::ANKLE_ANGLE, inputs()));
+    v.extend(placed_from(vr::ANKLE_TORQUE, outputs()));
+    v.extend(placed_from(vr::K0, stiffness_coefficients()));
+    v.extend(placed_from(vr::D0, damping_coefficients()));
+    v.extend(LawParameters::declared());
+    v.extend(placed_from(vr::N_SECTIONS, equilibrium_parameters()));
+    v.extend(PhaseParameters::declared());
+    v.extend(placed_from(vr::PHASE_MODE, state_phase_variables()));
+    v.extend(ThighPhaseParameters::declared());
+    in_value_reference_order(v)
 }
 
-fn state_phase_variables() -> [Variable<Controller>; 5] {
+impl HasParameters<LawParameters> for Controller {
+    fn parameters(&self) -> &LawParameters {
+        &self.law
+    }
+    fn parameters_mut(&mut self) -> &mut LawParameters {
+        &mut self.law
+    }
+}
+
+impl HasParameters<PhaseParameters> for Controller {
+    fn parameters(&self) -> &PhaseParameters {
+        &self.phase_parameters
+    }
+    fn parameters_mut(&mut self) -> &mut PhaseParameters {
+        &mut self.phase_parameters
+    }
+}
+
+impl HasParameters<ThighPhaseParameters> for Controller {
+    fn parameters(&self) -> &ThighPhaseParameters {
+        &self.thigh_parameters
+    }
+    fn parameters_mut(&mut self) -> &mut ThighPhaseParameters {
+        &mut self.thigh_parameters
+    }
+}
+
+fn state_phase_variables() -> [Variable<Controller>; 2] {
     [
         Variable::integer("phase_mode", Parameter, Fixed, |c: &Controller| match c.phase_mode {
             PhaseMode::Time => 0.0,
@@ -131,57 +161,7 @@ fn state_phase_variables() -> [Variable<Controller>; 5] {
             c.inputs.thigh_angle = x;
             Ok(())
         }),
-        Variable::real("thigh_center", Parameter, Fixed, |c: &Controller| {
-            c.thigh_parameters.thigh_center
-        })
-        .description("mid-range of thigh_angle over a stride for the first stride of phase_mode = 1 (then measured every stride); default Winter's stride")
-        .unit("rad")
-        .min(0.0)
-        .max(std::f64::consts::PI)
-        .start(WINTER_THIGH_CENTER)
-        .setter(|c, x| {
-            c.thigh_parameters.thigh_center =
-                x;
-            Ok(())
-        }),
-        Variable::real("thigh_amplitude", Parameter, Fixed, |c: &Controller| {
-            c.thigh_parameters.thigh_amplitude
-        })
-        .description("half-range of thigh_angle over a stride for the first stride of phase_mode = 1 (then measured), > 0; default Winter's stride")
-        .unit("rad")
-        .min(0.0)
-        .max(FRAC_PI_2)
-        .start(WINTER_THIGH_AMPLITUDE)
-        .setter(|c, x| {
-            let a = positive("thigh_amplitude", x)?;
-            c.thigh_parameters.thigh_amplitude = a;
-            Ok(())
-        }),
-        Variable::real("thigh_mean", Parameter, Fixed, |c: &Controller| {
-            c.thigh_parameters.thigh_mean
-        })
-        .description("mean of thigh_angle over a stride (the integrand's offset) for the first stride of phase_mode = 1 (then measured); default Winter's stride")
-        .unit("rad")
-        .min(0.0)
-        .max(std::f64::consts::PI)
-        .start(WINTER_THIGH_MEAN)
-        .setter(|c, x| {
-            c.thigh_parameters.thigh_mean = x;
-            Ok(())
-        }),
     ]
-}
-
-fn eq_blend() -> Variable<Controller> {
-    Variable::real("eq_blend", Parameter, Tunable, |c: &Controller| c.law.eq_blend)
-        .description("width (gait fraction) of a smooth (C1, smoothstep) transition of theta_eq centred on each interior section end, limited to half of each adjoining section; 0 = the paper's jump")
-        .min(0.0)
-        .max(MAX_EQ_BLEND)
-        .start(0.0)
-        .setter(|c, x| {
-            c.law.eq_blend = x;
-            Ok(())
-        })
 }
 
 fn inputs() -> [Variable<Controller>; 3] {
@@ -331,60 +311,6 @@ fn damping_coefficients() -> [Variable<Controller>; 9] {
     ]
 }
 
-fn law_parameters() -> [Variable<Controller>; 5] {
-    [
-        Variable::real("stance_end", Parameter, Tunable, |c: &Controller| {
-            c.law.stance_end
-        })
-        .description("end of stance as a gait fraction, in (0, 1]: the polynomials apply for s < stance_end, k[0] and d[0] after")
-        .min(0.0)
-        .max(1.0)
-        .start(B.stance_end)
-        .setter(|c, x| {
-            c.law.stance_end = positive_fraction("stance_end", x)?;
-            Ok(())
-        }),
-        Variable::real("alpha", Parameter, Tunable, |c: &Controller| c.law.alpha)
-            .description("stiffness scale: K = max(alpha P_k + gamma, 0), >= 0")
-            .min(0.0)
-            .max(SCALE_LIMIT)
-            .start(B.alpha)
-            .setter(|c, x| {
-                c.law.alpha = x;
-                Ok(())
-            }),
-        Variable::real("beta", Parameter, Tunable, |c: &Controller| c.law.beta)
-            .description("damping scale: D = max(beta P_d, 0), >= 0")
-            .min(0.0)
-            .max(SCALE_LIMIT)
-            .start(B.beta)
-            .setter(|c, x| {
-                c.law.beta = x;
-                Ok(())
-            }),
-        Variable::real("gamma", Parameter, Tunable, |c: &Controller| c.law.gamma)
-            .description("constant stiffness offset: K = max(alpha P_k + gamma, 0)")
-            .start(B.gamma)
-            .min(-GAMMA_LIMIT)
-            .max(GAMMA_LIMIT)
-            .setter(|c, x| {
-                c.law.gamma = x;
-                Ok(())
-            }),
-        Variable::real("torque_limit", Parameter, Tunable, |c: &Controller| {
-            c.law.torque_limit
-        })
-        .description("symmetric saturation of ankle_torque, > 0")
-        .unit("N.m")
-        .min(0.0)
-        .start(B.torque_limit)
-        .setter(|c, x| {
-            c.law.torque_limit = positive("torque_limit", x)?;
-            Ok(())
-        }),
-    ]
-}
-
 macro_rules! section_end {
     ($i:literal) => {
         Variable::real(
@@ -403,9 +329,10 @@ macro_rules! section_end {
         ))
         .min(0.0)
         .max(1.0)
+        .above(0.0)
         .start(B.section_end[$i])
         .setter(|c, x| {
-            c.law.section_end[$i] = positive_fraction(concat!("section_end[", $i, "]"), x)?;
+            c.law.section_end[$i] = x;
             Ok(())
         })
     };
@@ -458,95 +385,6 @@ fn equilibrium_parameters() -> [Variable<Controller>; 8] {
         theta_eq!(2),
         theta_eq!(3),
     ]
-}
-
-fn phase_parameters() -> [Variable<Controller>; 5] {
-    [
-        Variable::real("stride_period", Parameter, Tunable, |c: &Controller| {
-            c.phase_parameters.stride_period
-        })
-        .description("duration of one stride for the time-based phase, > 0")
-        .unit("s")
-        .min(0.0)
-        .start(P.stride_period)
-        .setter(|c, x| {
-            c.phase_parameters.stride_period = positive("stride_period", x)?;
-            Ok(())
-        }),
-        Variable::real("heel_strike_threshold", Parameter, Tunable, |c: &Controller| {
-            c.phase_parameters.heel_strike_threshold
-        })
-        .description("heel force that marks heel strike, > 0")
-        .unit("N")
-        .min(0.0)
-        .start(P.heel_strike_threshold)
-        .setter(|c, x| {
-            c.phase_parameters.heel_strike_threshold = positive("heel_strike_threshold", x)?;
-            Ok(())
-        }),
-        Variable::real("heel_strike_hysteresis", Parameter, Tunable, |c: &Controller| {
-            c.phase_parameters.heel_strike_hysteresis
-        })
-        .description("the detector re-arms only below heel_strike_threshold - heel_strike_hysteresis; >= 0 and < heel_strike_threshold")
-        .unit("N")
-        .min(0.0)
-        .start(P.heel_strike_hysteresis)
-        .setter(|c, x| {
-            c.phase_parameters.heel_strike_hysteresis = x;
-            Ok(())
-        }),
-        Variable::real("refractory_time", Parameter, Tunable, |c: &Controller| {
-            c.phase_parameters.refractory_time
-        })
-        .description("the detector re-arms no earlier than this after a heel strike (contact bounces); >= 0 and < stride_period")
-        .unit("s")
-        .min(0.0)
-        .start(P.refractory_time)
-        .setter(|c, x| {
-            c.phase_parameters.refractory_time = x;
-            Ok(())
-        }),
-        Variable::real("missed_strike_margin", Parameter, Tunable, |c: &Controller| {
-            c.phase_parameters.missed_strike_margin
-        })
-        .description("a stride counts as missed when the raw phase passes n + missed_strike_margin without a heel strike; in [0, 1]")
-        .min(0.0)
-        .max(1.0)
-        .start(P.missed_strike_margin)
-        .setter(|c, x| {
-            c.phase_parameters.missed_strike_margin = x;
-            Ok(())
-        }),
-    ]
-}
-
-// Bounds that keep K and D finite for every admissible parameter value: on s in [0, 1],
-// |P(s)| <= 9 * COEFFICIENT_LIMIT, so |K| <= SCALE_LIMIT * 9e7 + GAMMA_LIMIT < 1e11. They sit
-// orders of magnitude beyond the paper's values (|k_i| <= 3e4, alpha <= 1, gamma = 20).
-const COEFFICIENT_LIMIT: f64 = 1e7;
-const SCALE_LIMIT: f64 = 1e3;
-const GAMMA_LIMIT: f64 = 1e5;
-
-// The layer checks every value against its declaration before a setter runs (finite, within
-// [min, max], whole for an Integer: `Variable::write`); what is left here is the open bound
-// `> 0` that FMI's closed min/max cannot state.
-fn positive(name: &str, x: f64) -> Result<f64, String> {
-    if x > 0.0 {
-        Ok(x)
-    } else {
-        Err(format!("{name} = {x} is out of range: it must be > 0"))
-    }
-}
-
-/// A gait fraction in (0, 1], declared as [0, 1].
-fn positive_fraction(name: &str, x: f64) -> Result<f64, String> {
-    if x > 0.0 {
-        Ok(x)
-    } else {
-        Err(format!(
-            "{name} = {x} is out of range: it must be in (0, 1]"
-        ))
-    }
 }
 
 /// The rules that involve more than one variable (checked after every set of parameters).

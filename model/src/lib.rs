@@ -7,6 +7,8 @@
 //! - [`variable`]: a variable declared once (name, type, causality, variability, unit, bounds,
 //!   start value, documentation, getter and setter), and [`Variable::write`], the one checked
 //!   way to set a value: the layer checks the declared bounds, so a setter is a field write;
+//! - [`mod@parameters`]: a parameter block whose fields each state their default and their
+//!   declaration in one entry ([`parameters!`]), for the models' parameter structs;
 //! - [`info`]: the model's identity, capabilities and variables;
 //! - [`model`]: the trait a model implements; [`logger`] and [`status`]: what it reports;
 //! - [`validate`]: the rules a declaration follows (the generators panic on a broken one);
@@ -82,6 +84,7 @@ pub mod info;
 pub mod interface;
 pub mod logger;
 pub mod model;
+pub mod parameters;
 pub mod rules;
 pub mod status;
 pub mod units;
@@ -94,6 +97,7 @@ pub use interface::{
 };
 pub use logger::{Logger, VecLogger};
 pub use model::Model;
+pub use parameters::{HasParameters, in_value_reference_order, placed_from};
 pub use status::Status;
 pub use variable::{
     Causality, Getter, Initial, Setter, TextAccess, TextGetter, TextSetter, VarType, Variability,

@@ -58,13 +58,13 @@ pub enum Initial {
 }
 
 /// Setter: stores a value the layer has checked against the declaration ([`Variable::write`]:
-/// finite for parameters, within the declared `min`/`max`, whole for Integer and Boolean),
-/// so most setters are a plain field write. A setter refines the check only where the
-/// declaration cannot say it (an open bound such as `> 0`); `Err` names the problem and
-/// leaves the model unchanged. An input's setter must do only that (its getter then returns
-/// the value, and setting the previous value back succeeds): the layer undoes a partly
-/// refused set of several inputs by setting the previous values back instead of cloning the
-/// model.
+/// finite for parameters, within the declared `min`/`max` and above an open bound declared
+/// with [`Variable::above`], whole for Integer and Boolean), so most setters are a plain field
+/// write. A setter refines the check only where the declaration cannot say it (an enumerated
+/// code); `Err` names the problem and leaves the model unchanged. An input's setter must do
+/// only that (its getter then returns the value, and setting the previous value back
+/// succeeds): the layer undoes a partly refused set of several inputs by setting the previous
+/// values back instead of cloning the model.
 pub type Setter<M> = fn(&mut M, f64) -> Result<(), String>;
 /// Getter: reads the current value (outputs are up to date: the layer calls
 /// [`crate::Model::calculate_values`] first when inputs changed).
@@ -111,6 +111,9 @@ pub struct Variable<M> {
     pub min: Option<f64>,
     /// The largest admissible value, enforced by [`Variable::check`].
     pub max: Option<f64>,
+    /// An open lower bound `x > above`, which FMI's closed `min` cannot state: enforced by
+    /// [`Variable::check`], not written to the description (declare `min` as well).
+    pub above: Option<f64>,
     /// Reads the current value.
     pub get: Getter<M>,
     /// Stores a checked value; call it through [`Variable::write`].
@@ -143,6 +146,7 @@ impl<M> Variable<M> {
             start: None,
             min: None,
             max: None,
+            above: None,
             get,
             set: None,
             depends_on: &[],
@@ -214,6 +218,11 @@ impl<M> Variable<M> {
             (None, Some(hi)) => (!(..=hi).contains(&x)).then(|| format!("<= {hi}")),
             (None, None) => None,
         };
+        let outside = outside.or_else(|| match (self.above, self.max) {
+            (Some(lo), Some(hi)) if x <= lo => Some(format!("in ({lo}, {hi}]")),
+            (Some(lo), None) if x <= lo => Some(format!("> {lo}")),
+            _ => None,
+        });
         match outside {
             Some(range) => Err(format!("{name} = {x} is out of range: it must be {range}")),
             None => Ok(()),
@@ -279,6 +288,12 @@ impl<M> Variable<M> {
     /// The declared maximum, checked before every set.
     pub fn max(mut self, v: f64) -> Self {
         self.max = Some(v);
+        self
+    }
+    /// An open lower bound, `x > v`, checked before every set (FMI's `min` is closed: declare
+    /// it as well, as `min(v)`).
+    pub fn above(mut self, v: f64) -> Self {
+        self.above = Some(v);
         self
     }
     /// An `initial` other than the standard's default for the causality and variability.

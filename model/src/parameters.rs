@@ -1,0 +1,229 @@
+//! A parameter block declared once: each field's type, default value and FMI declaration in
+//! one entry, so adding a tunable parameter to a model is one entry here (plus its doc line
+//! and the release registry; the modelDescription.xml and the documentation are generated).
+//!
+//! [`parameters!`](macro@crate::parameters) defines a plain struct, its default as an associated
+//! constant, and `declared::<M>()`: the [`Variable`]s of the fields that carry a declaration,
+//! each with its value reference, for any model `M` that holds the block ([`HasParameters`]).
+//! The model's declaration puts them in place with its other variables
+//! ([`in_value_reference_order`]): the value reference is stated in the entry because it is
+//! part of the interface (appending a parameter must not move the ones before it).
+//!
+//! # Example
+//! ```
+//! use legsim_model::{HasParameters, Variable, in_value_reference_order, parameters};
+//!
+//! parameters! {
+//!     /// The gains of a PD law.
+//!     #[derive(Debug, Clone, Copy, PartialEq)]
+//!     pub struct Gains: DEFAULT {
+//!         /// Proportional gain (N.m/rad).
+//!         pub kp: f64 = 40.0 => 1, Tunable
+//!             .description("proportional gain, > 0").unit("N.m/rad").min(0.0).above(0.0),
+//!         /// Derivative gain (N.m.s/rad).
+//!         pub kd: f64 = 2.0 => 2, Fixed
+//!             .description("derivative gain").unit("N.m.s/rad").min(0.0).max(10.0),
+//!         /// Not an FMI variable: no declaration after the default.
+//!         pub strides: u32 = 0,
+//!     }
+//! }
+//!
+//! struct Joint { gains: Gains, angle: f64 }
+//!
+//! impl HasParameters<Gains> for Joint {
+//!     fn parameters(&self) -> &Gains { &self.gains }
+//!     fn parameters_mut(&mut self) -> &mut Gains { &mut self.gains }
+//! }
+//!
+//! let angle = Variable::real(
+//!     "angle", legsim_model::Causality::Input, legsim_model::Variability::Continuous,
+//!     |j: &Joint| j.angle,
+//! )
+//! .setter(|j, x| { j.angle = x; Ok(()) });
+//! let mut placed = vec![(0, angle)];
+//! placed.extend(Gains::declared::<Joint>());
+//! let variables = in_value_reference_order(placed);
+//! assert_eq!(variables[1].name, "kp");
+//! assert_eq!(variables[1].start, Some(40.0));
+//!
+//! let mut joint = Joint { gains: Gains::DEFAULT, angle: 0.0 };
+//! let kp = &variables[1];
+//! assert!(kp.write(&mut joint, 0.0).unwrap_err().contains("must be > 0"));
+//! kp.write(&mut joint, 55.0).unwrap();
+//! assert_eq!(joint.gains.kp, 55.0);
+//! ```
+
+use crate::Variable;
+
+/// A model that holds the parameter block `P` (declared with [`parameters!`](macro@crate::parameters)):
+/// the generated getters and setters reach the block through these two accessors.
+pub trait HasParameters<P> {
+    /// The block, to read a parameter.
+    fn parameters(&self) -> &P;
+    /// The block, to store a checked parameter value.
+    fn parameters_mut(&mut self) -> &mut P;
+}
+
+/// Defines a parameter block: a struct whose fields each state their default and, optionally,
+/// their FMI declaration.
+///
+/// ```text
+/// parameters! {
+///     /// doc
+///     #[derive(...)]
+///     pub struct Name: DEFAULT_CONST {
+///         /// field doc
+///         #[field attributes]
+///         pub field: f64 = default => value_reference, Tunable|Fixed .builder(args)...,
+///         pub plain: Type = default,
+///     }
+/// }
+/// ```
+///
+/// Generates the struct with its attributes and field documentation, `Name::DEFAULT_CONST`
+/// (every field at its default) and `Name::declared::<M>()`, the declared fields as Real
+/// parameters (the field name is the variable name, the default its start value, the setter a
+/// field write), refined by the [`Variable`] builder calls of the entry (`description`,
+/// `unit`, `min`, `max`, `above`). A declared field must be an `f64`. See the
+/// [module documentation](mod@crate::parameters) for an example.
+#[macro_export]
+macro_rules! parameters {
+    (
+        $(#[$meta:meta])*
+        $vis:vis struct $name:ident : $default:ident {
+            $(
+                $(#[$fmeta:meta])*
+                $fvis:vis $field:ident : $ty:ty = $value:expr
+                $( => $vr:expr, $variability:ident $( . $method:ident ( $($arg:expr),* ) )* )?
+            ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        $vis struct $name {
+            $(
+                $(#[$fmeta])*
+                $fvis $field: $ty,
+            )*
+        }
+
+        impl $name {
+            /// Every field at its declared default.
+            pub const $default: $name = $name { $($field: $value,)* };
+
+            /// The declared fields as FMI parameters of a model that holds this block, each
+            /// with its value reference.
+            pub fn declared<M: $crate::HasParameters<Self>>() -> ::std::vec::Vec<(u32, $crate::Variable<M>)> {
+                #[allow(unused_mut)]
+                let mut declared = ::std::vec::Vec::new();
+                $($(
+                    declared.push((
+                        $vr,
+                        $crate::Variable::real(
+                            stringify!($field),
+                            $crate::Causality::Parameter,
+                            $crate::Variability::$variability,
+                            |m: &M| <M as $crate::HasParameters<Self>>::parameters(m).$field,
+                        )
+                        .start(Self::$default.$field)
+                        .setter(|m: &mut M, x| {
+                            <M as $crate::HasParameters<Self>>::parameters_mut(m).$field = x;
+                            Ok(())
+                        })
+                        $( .$method($($arg),*) )*
+                    ));
+                )?)*
+                declared
+            }
+        }
+    };
+}
+
+/// Places variables by their value references: sorted, and each reference must equal its
+/// index (none missing, none twice), since the layers address a variable by its index.
+///
+/// # Panics
+/// On a gap or a duplicate, naming the variable: a broken declaration, caught by the first
+/// test that builds the model's description.
+pub fn in_value_reference_order<M>(mut placed: Vec<(u32, Variable<M>)>) -> Vec<Variable<M>> {
+    placed.sort_by_key(|(vr, _)| *vr);
+    placed
+        .into_iter()
+        .enumerate()
+        .map(|(index, (vr, variable))| {
+            assert!(
+                vr as usize == index,
+                "value reference {vr} of {} is not the next one, {index}: a reference is \
+                 missing or given twice",
+                variable.name
+            );
+            variable
+        })
+        .collect()
+}
+
+/// Value references `first, first + 1, ...` for variables declared in order.
+pub fn placed_from<M>(
+    first: u32,
+    variables: impl IntoIterator<Item = Variable<M>>,
+) -> impl Iterator<Item = (u32, Variable<M>)> {
+    (first..).zip(variables)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Causality, Variability};
+
+    struct M {
+        x: f64,
+    }
+
+    fn var(name: &'static str) -> Variable<M> {
+        Variable::real(name, Causality::Parameter, Variability::Tunable, |m: &M| {
+            m.x
+        })
+    }
+
+    #[test]
+    fn places_by_value_reference() {
+        let placed = vec![(1, var("b")), (0, var("a")), (2, var("c"))];
+        let names: Vec<_> = in_value_reference_order(placed)
+            .iter()
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(names, ["a", "b", "c"]);
+    }
+
+    #[test]
+    #[should_panic(expected = "value reference 2 of c is not the next one, 1")]
+    fn refuses_a_gap() {
+        in_value_reference_order(vec![(0, var("a")), (2, var("c"))]);
+    }
+
+    #[test]
+    #[should_panic(expected = "value reference 0 of")]
+    fn refuses_a_duplicate() {
+        in_value_reference_order(vec![(0, var("a")), (0, var("b"))]);
+    }
+
+    #[test]
+    fn an_open_bound_is_checked_after_the_closed_ones() {
+        let v = var("x").min(0.0).max(1.0).above(0.0);
+        assert!(v.check(-1.0).unwrap_err().ends_with("must be in [0, 1]"));
+        assert!(v.check(0.0).unwrap_err().ends_with("must be in (0, 1]"));
+        v.check(1.0).unwrap();
+        let v = var("x").min(0.0).above(0.0);
+        assert!(v.check(0.0).unwrap_err().ends_with("must be > 0"));
+        v.check(1e-300).unwrap();
+        assert!(v.check(f64::NAN).is_err());
+        let v = v.setter(|m, x| {
+            m.x = x;
+            Ok(())
+        });
+        let mut m = M { x: 1.0 };
+        assert!(v.write(&mut m, 0.0).is_err());
+        assert_eq!(m.x, 1.0, "a refused value leaves the model unchanged");
+        v.write(&mut m, 0.5).unwrap();
+        assert_eq!(m.x, 0.5);
+    }
+}
