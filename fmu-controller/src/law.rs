@@ -2,7 +2,8 @@
 //! saturated.
 //!
 //! Plain functions of plain data: no allocation and nothing beyond `core` f64 arithmetic, so
-//! the same code can run on an embedded target.
+//! the same code can run on an embedded target. (`LawParameters` also carries its FMI
+//! declaration, `LawParameters::declared`, which the law's functions never call.)
 
 use serde::{Deserialize, Serialize};
 
@@ -12,17 +13,17 @@ pub const N_COEFFICIENTS: usize = 9;
 pub const MAX_SECTIONS: usize = 4;
 
 legsim_model::parameters! {
-    /// Everything the law needs besides the phase and the measured joint state. Each scalar
-    /// states its default (the paper's tuned Set B) and its FMI declaration here; the
-    /// coefficient and section arrays are declared element by element in
-    /// [`crate::variables`] (FMI 2.0 has no arrays).
+    /// Everything the law needs besides the phase and the measured joint state.
+    /// `SET_B_TUNED`, the defaults, is the paper's tuned Set B (Tables I, III, IV and Section
+    /// III-B), coefficients reordered from the paper's highest-power-first tables to power
+    /// index. Each scalar states its FMI declaration here too; the arrays are declared element
+    /// by element in [`crate::variables`] (FMI 2.0 has no arrays).
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct LawParameters: SET_B_TUNED {
-        /// Stance stiffness polynomial, indexed by power (the paper's Table I, reordered from
-        /// highest power first).
+        /// Stance stiffness polynomial, indexed by power.
         pub k: [f64; N_COEFFICIENTS] =
             [0.32, 199.97, -3424.51, 17340.71, -19977.92, 0.0, 0.0, 0.0, 0.0],
-        /// Stance damping polynomial, indexed by power (Table I).
+        /// Stance damping polynomial, indexed by power.
         pub d: [f64; N_COEFFICIENTS] = [0.12, 31.21, -158.46, 261.35, -140.21, 0.0, 0.0, 0.0, 0.0],
         /// Gait fraction where stance (the polynomials) ends and the swing constants `k[0]`, `d[0]`
         /// take over.
@@ -31,23 +32,23 @@ legsim_model::parameters! {
             .min(0.0)
             .max(1.0)
             .above(0.0),
-        /// Number of equilibrium sections in use, 1..=4 (Table III).
+        /// Number of equilibrium sections in use, 1..=4.
         pub n_sections: usize = 3,
-        /// End of section `j` for `j < n_sections - 1`; later entries are unused (Table III).
+        /// End of section `j` for `j < n_sections - 1`; later entries are unused.
         pub section_end: [f64; MAX_SECTIONS - 1] = [0.40, 0.63, 1.0],
-        /// Equilibrium angle of section `j` (rad); entries `>= n_sections` are unused (Table IV).
+        /// Equilibrium angle of section `j` (rad); entries `>= n_sections` are unused.
         pub theta_eq: [f64; MAX_SECTIONS] = [-0.1745, -0.2617, 0.0, 0.0],
-        /// Stiffness scale (Section III-B).
+        /// Stiffness scale: `K = max(alpha P_k + gamma, 0)`.
         pub alpha: f64 = 0.5 => 30, Tunable
             .description("stiffness scale: K = max(alpha P_k + gamma, 0), >= 0")
             .min(0.0)
             .max(SCALE_LIMIT),
-        /// Damping scale (Section III-B).
+        /// Damping scale: `D = max(beta P_d, 0)`.
         pub beta: f64 = 0.166 => 31, Tunable
             .description("damping scale: D = max(beta P_d, 0), >= 0")
             .min(0.0)
             .max(SCALE_LIMIT),
-        /// Constant stiffness offset (Section III-B).
+        /// Constant stiffness offset.
         pub gamma: f64 = 20.0 => 32, Tunable
             .description("constant stiffness offset: K = max(alpha P_k + gamma, 0)")
             .min(-GAMMA_LIMIT)

@@ -10,10 +10,20 @@ use legsim_model::Status;
 use crate::archive::Unpacked;
 use crate::description::{ModelDescription, declared_major_version};
 use crate::error::{CallError, ImportError};
-use crate::fmi2::{InstanceOptions, SavedState};
+use crate::fmi2::SavedState;
 use crate::fmu::{self, PLATFORM};
 use crate::log::LogLine;
 use crate::{fmi2, fmi3};
+
+/// How to instantiate, in either FMI version.
+#[derive(Debug, Clone, Default)]
+pub struct InstanceOptions {
+    /// `loggingOn` of `fmi2Instantiate` / `fmi3InstantiateCoSimulation`: lets the FMU send
+    /// its debug categories.
+    pub logging_on: bool,
+    /// Also print every log line to stderr as it arrives.
+    pub echo_log: bool,
+}
 
 /// The calls a fixed-step co-simulation master makes on one instance, the same for both FMI
 /// versions. The value types follow [`crate::ScalarType`]: Real is FMI 3.0's `Float64`,

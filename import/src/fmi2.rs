@@ -22,5 +22,5 @@ mod callback;
 mod instance;
 mod library;
 
-pub use instance::{Instance, InstanceOptions, SavedState};
+pub use instance::{Instance, SavedState};
 pub use library::Library;

@@ -4,9 +4,10 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use crate::InstanceOptions;
 use crate::description::ModelDescription;
 use crate::error::ImportError;
-use crate::fmi2::{Instance, InstanceOptions, Library};
+use crate::fmi2::{Instance, Library};
 use anyhow::{Context, Result, bail};
 
 use crate::archive::{self, Limits, Unpacked};

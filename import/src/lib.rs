@@ -42,11 +42,11 @@ pub mod fmu;
 mod loading;
 pub mod log;
 
-pub use component::{Component, Fmu, Instance};
+pub use component::{Component, Fmu, Instance, InstanceOptions};
 pub use description::{
     CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, ModelDescription,
     ModelVariable, OutputDependencies, ScalarType,
 };
 pub use error::{CallError, ImportError};
-pub use fmi2::{InstanceOptions, SavedState};
+pub use fmi2::SavedState;
 pub use log::{LOG_CAPACITY, LogLine};

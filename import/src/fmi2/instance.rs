@@ -14,7 +14,7 @@ use legsim_model::Status;
 
 use super::callback::logger_callback;
 use super::library::{Library, null_state};
-use crate::component::Component;
+use crate::component::{Component, InstanceOptions};
 use crate::error::{CallError, ImportError};
 use crate::log::{LogLine, LogSink, status_from_raw};
 
@@ -31,15 +31,6 @@ unsafe extern "C" fn allocate_memory(n: usize, size: usize) -> *mut c_void {
 unsafe extern "C" fn free_memory(p: *mut c_void) {
     // SAFETY: the FMU frees only memory it obtained from `allocate_memory` (or null).
     unsafe { free(p) }
-}
-
-/// How to instantiate.
-#[derive(Debug, Clone, Default)]
-pub struct InstanceOptions {
-    /// `loggingOn` of `fmi2Instantiate`: lets the FMU send its debug categories.
-    pub logging_on: bool,
-    /// Also print every log line to stderr as it arrives.
-    pub echo_log: bool,
 }
 
 /// The heap block the FMU holds pointers into: the callback table (FMI 2.0 lets the FMU keep
