@@ -5,8 +5,8 @@
 use std::ffi::CString;
 
 use fmi::fmi3::binding;
-use fmi2::Model;
 use impedance_controller::Controller;
+use legsim_model::Model;
 
 const TOKEN: &str = "{legsim-fmi3-errors}";
 

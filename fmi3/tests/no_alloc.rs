@@ -7,8 +7,8 @@ use std::ffi::CString;
 
 use fmi::fmi3::binding;
 use fmi2::testing::{CountingAllocator, allocations};
-use fmi2::{Logger, Model, Status};
 use impedance_controller::Controller;
+use legsim_model::{Logger, Model, Status};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
@@ -75,7 +75,7 @@ fn step_set_get_do_not_allocate_and_match_the_core() {
     let inputs = [vr("ankle_angle"), vr("ankle_velocity"), vr("heel_force")];
     let outputs = [vr("ankle_torque"), vr("phase")];
 
-    let mut core = fmi2::slave::model_with_start_values::<Controller>(None).unwrap();
+    let mut core = legsim_model::rules::model_with_start_values::<Controller>(None).unwrap();
     let mut log = Quiet;
     core.setup_experiment(0.0, None);
     core.exit_initialization_mode(&mut log);
