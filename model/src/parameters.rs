@@ -207,6 +207,22 @@ mod tests {
     }
 
     #[test]
+    fn admits_any_follows_the_builders() {
+        let input = || Variable::real("u", Causality::Input, Variability::Continuous, |m: &M| m.x);
+        assert!(input().admits_any());
+        assert!(input().check(f64::NAN).is_ok());
+        assert!(!var("p").admits_any(), "a parameter must be finite");
+        assert!(!input().min(0.0).admits_any());
+        assert!(!input().above(0.0).admits_any());
+        let mut changed = input();
+        changed.max = Some(1.0);
+        assert_ne!(changed.admits_any(), changed.admits_any_by_its_fields());
+        for v in [input(), input().max(1.0), var("p")] {
+            assert_eq!(v.admits_any(), v.admits_any_by_its_fields());
+        }
+    }
+
+    #[test]
     fn an_open_bound_is_checked_after_the_closed_ones() {
         let v = var("x").min(0.0).max(1.0).above(0.0);
         assert!(v.check(-1.0).unwrap_err().ends_with("must be in [0, 1]"));

@@ -74,6 +74,13 @@ pub fn validate<M>(info: &ModelInfo<M>) -> Result<(), String> {
         if info.variables[..i].iter().any(|v| v.name == var.name) {
             return Err(format!("`{}` is declared twice", var.name));
         }
+        if var.admits_any() != var.admits_any_by_its_fields() {
+            return Err(format!(
+                "`{}`: min, max, above or causality were changed after the builder methods \
+                 (the layer's check would be stale): declare them with the builder methods",
+                var.name
+            ));
+        }
         validate_variable(info, var).map_err(|problem| format!("`{}`: {problem}", var.name))?;
     }
     Ok(())

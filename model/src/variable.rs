@@ -125,6 +125,9 @@ pub struct Variable<M> {
     pub depends_on: &'static [&'static str],
     /// For String variables: getter, setter and start text; `None` for the other types.
     pub text: Option<TextAccess<M>>,
+    /// [`Variable::admits_any`], kept by the constructors and the builder methods so that a
+    /// layer's hot path tests one flag (`validate` holds it against the fields).
+    unbounded: bool,
 }
 
 impl<M> Variable<M> {
@@ -151,6 +154,7 @@ impl<M> Variable<M> {
             set: None,
             depends_on: &[],
             text: None,
+            unbounded: causality != Causality::Parameter,
         }
     }
 
@@ -163,6 +167,7 @@ impl<M> Variable<M> {
     ) -> Self {
         Variable {
             var_type: VarType::Integer,
+            unbounded: false,
             ..Self::real(name, causality, variability, get)
         }
     }
@@ -176,6 +181,7 @@ impl<M> Variable<M> {
     ) -> Self {
         Variable {
             var_type: VarType::Boolean,
+            unbounded: false,
             ..Self::real(name, causality, variability, get)
         }
     }
@@ -195,46 +201,85 @@ impl<M> Variable<M> {
                 set: None,
                 start: None,
             }),
+            unbounded: false,
             // Never called: the layer refuses numeric access to a String variable by type.
             ..Self::real(name, causality, variability, |_| f64::NAN)
         }
     }
 
     /// Whether `x` fits the declaration: a parameter's value is finite, a bounded value lies
-    /// in `[min, max]` (NaN never does), an Integer or Boolean is whole. An input without
-    /// bounds takes any value (what a model does with a non-finite input is its own rule).
-    /// `Err` names the variable, the value and the bound.
+    /// in `[min, max]` and above an open bound (NaN never does), an Integer or Boolean is
+    /// whole. An input without bounds takes any value (what a model does with a non-finite
+    /// input is its own rule). `Err` names the variable, the value and the bound.
+    #[inline]
     pub fn check(&self, x: f64) -> Result<(), String> {
+        if self.admits(x) {
+            Ok(())
+        } else {
+            Err(self.refusal(x))
+        }
+    }
+
+    /// Whether [`Variable::check`] accepts every value (NaN included): a Real that is not a
+    /// parameter and has no bound. A layer's hot path may then call the setter directly.
+    #[inline]
+    pub fn admits_any(&self) -> bool {
+        self.unbounded
+    }
+
+    /// [`Variable::admits_any`] from the fields (the flag is kept in step with them by the
+    /// builders; [`crate::validate::validate`] checks that it is).
+    pub fn admits_any_by_its_fields(&self) -> bool {
+        self.causality != Causality::Parameter
+            && self.var_type == VarType::Real
+            && self.min.is_none()
+            && self.max.is_none()
+            && self.above.is_none()
+    }
+
+    /// The test of [`Variable::check`] without its message: on a master's every input set,
+    /// so a few comparisons and no call.
+    #[inline]
+    fn admits(&self, x: f64) -> bool {
+        (self.causality != Causality::Parameter || x.is_finite())
+            && (self.var_type == VarType::Real || x.fract() == 0.0 || !x.is_finite())
+            && self.min.is_none_or(|lo| x >= lo)
+            && self.max.is_none_or(|hi| x <= hi)
+            && self.above.is_none_or(|lo| x > lo)
+    }
+
+    /// Why [`Variable::admits`] refused `x`, in the order of the rules.
+    #[cold]
+    #[inline(never)]
+    fn refusal(&self, x: f64) -> String {
         let name = self.name;
         if self.causality == Causality::Parameter && !x.is_finite() {
-            return Err(format!("{name} = {x} is not a finite number"));
+            return format!("{name} = {x} is not a finite number");
         }
         if self.var_type != VarType::Real && x.fract() != 0.0 && x.is_finite() {
-            return Err(format!("{name} = {x} is not an integer"));
+            return format!("{name} = {x} is not an integer");
         }
-        let outside = match (self.min, self.max) {
-            (Some(lo), Some(hi)) => (!(lo..=hi).contains(&x)).then(|| format!("in [{lo}, {hi}]")),
-            (Some(lo), None) => (!(lo..).contains(&x)).then(|| format!(">= {lo}")),
-            (None, Some(hi)) => (!(..=hi).contains(&x)).then(|| format!("<= {hi}")),
-            (None, None) => None,
+        let range = match (self.min, self.max, self.above) {
+            (Some(lo), Some(hi), _) if !(lo..=hi).contains(&x) => format!("in [{lo}, {hi}]"),
+            (Some(lo), None, _) if !(lo..).contains(&x) => format!(">= {lo}"),
+            (None, Some(hi), _) if !(..=hi).contains(&x) => format!("<= {hi}"),
+            (_, Some(hi), Some(lo)) => format!("in ({lo}, {hi}]"),
+            (_, None, Some(lo)) => format!("> {lo}"),
+            // Not reached: admits() refused x for one of the rules above.
+            _ => "admissible".to_string(),
         };
-        let outside = outside.or_else(|| match (self.above, self.max) {
-            (Some(lo), Some(hi)) if x <= lo => Some(format!("in ({lo}, {hi}]")),
-            (Some(lo), None) if x <= lo => Some(format!("> {lo}")),
-            _ => None,
-        });
-        match outside {
-            Some(range) => Err(format!("{name} = {x} is out of range: it must be {range}")),
-            None => Ok(()),
-        }
+        format!("{name} = {x} is out of range: it must be {range}")
     }
 
     /// [`Variable::check`], then the setter: how every tool writes a value (the FMI layers, the
     /// parameter sets, the tests). `Err` when the value is refused or there is no setter.
+    // Not inlined: the layers' hot path for unbounded inputs calls the setter itself
+    // (`admits_any`), and this body would only crowd it.
+    #[inline(never)]
     pub fn write(&self, model: &mut M, x: f64) -> Result<(), String> {
-        let set = self
-            .set
-            .ok_or_else(|| format!("{} cannot be set", self.name))?;
+        let Some(set) = self.set else {
+            return Err(format!("{} cannot be set", self.name));
+        };
         self.check(x)?;
         set(model, x)
     }
@@ -283,17 +328,20 @@ impl<M> Variable<M> {
     /// The declared minimum, checked before every set.
     pub fn min(mut self, v: f64) -> Self {
         self.min = Some(v);
+        self.unbounded = false;
         self
     }
     /// The declared maximum, checked before every set.
     pub fn max(mut self, v: f64) -> Self {
         self.max = Some(v);
+        self.unbounded = false;
         self
     }
     /// An open lower bound, `x > v`, checked before every set (FMI's `min` is closed: declare
     /// it as well, as `min(v)`).
     pub fn above(mut self, v: f64) -> Self {
         self.above = Some(v);
+        self.unbounded = false;
         self
     }
     /// An `initial` other than the standard's default for the causality and variability.
