@@ -116,16 +116,21 @@ pub struct OutputDependencies {
     pub kinds: Option<Vec<DependencyKind>>,
 }
 
-/// The `<DefaultExperiment>` element: what the FMU proposes, each attribute optional.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The `<DefaultExperiment>` element: what the FMU proposes, each attribute optional. FMI 2.0
+/// and 3.0 name the attributes alike, so both readers deserialize it directly.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct DefaultExperimentInfo {
     /// `startTime` (s).
+    #[serde(rename = "@startTime")]
     pub start_time: Option<f64>,
     /// `stopTime` (s).
+    #[serde(rename = "@stopTime")]
     pub stop_time: Option<f64>,
     /// `tolerance` (relative).
+    #[serde(rename = "@tolerance")]
     pub tolerance: Option<f64>,
     /// `stepSize` (s).
+    #[serde(rename = "@stepSize")]
     pub step_size: Option<f64>,
 }
 

@@ -1,5 +1,6 @@
 //! Errors of the importer.
 
+use std::ffi::CString;
 use std::fmt;
 use std::path::PathBuf;
 
@@ -126,4 +127,9 @@ pub enum ImportError {
     /// An argument the importer refuses before calling the FMU (a NUL byte in a name, ...).
     #[error("{0}")]
     Invalid(String),
+}
+
+/// `text` as a C string for an FMI call; a NUL byte inside is refused, naming `what`.
+pub(crate) fn c_string(what: &str, text: &str) -> Result<CString, ImportError> {
+    CString::new(text).map_err(|_| ImportError::Invalid(format!("{what} contains a NUL byte")))
 }

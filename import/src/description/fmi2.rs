@@ -24,7 +24,7 @@ struct RawDescription {
     #[serde(rename = "CoSimulation")]
     co_simulation: Option<RawCoSimulation>,
     #[serde(rename = "DefaultExperiment")]
-    default_experiment: Option<RawDefaultExperiment>,
+    default_experiment: Option<DefaultExperimentInfo>,
     #[serde(rename = "ModelVariables")]
     model_variables: RawModelVariables,
     #[serde(rename = "ModelStructure")]
@@ -55,18 +55,6 @@ struct RawCoSimulation {
     can_serialize_fmu_state: Option<bool>,
     #[serde(rename = "@providesDirectionalDerivative")]
     provides_directional_derivative: Option<bool>,
-}
-
-#[derive(Deserialize)]
-struct RawDefaultExperiment {
-    #[serde(rename = "@startTime")]
-    start_time: Option<f64>,
-    #[serde(rename = "@stopTime")]
-    stop_time: Option<f64>,
-    #[serde(rename = "@tolerance")]
-    tolerance: Option<f64>,
-    #[serde(rename = "@stepSize")]
-    step_size: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -310,12 +298,7 @@ impl ModelDescription {
             description: raw.description,
             generation_tool: raw.generation_tool,
             co_simulation: raw.co_simulation.map(convert_co_simulation),
-            default_experiment: raw.default_experiment.map(|d| DefaultExperimentInfo {
-                start_time: d.start_time,
-                stop_time: d.stop_time,
-                tolerance: d.tolerance,
-                step_size: d.step_size,
-            }),
+            default_experiment: raw.default_experiment,
             variables,
             outputs,
             declared,

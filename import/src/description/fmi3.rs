@@ -26,7 +26,7 @@ struct RawDescription {
     #[serde(rename = "CoSimulation")]
     co_simulation: Option<RawCoSimulation>,
     #[serde(rename = "DefaultExperiment")]
-    default_experiment: Option<RawDefaultExperiment>,
+    default_experiment: Option<DefaultExperimentInfo>,
     #[serde(rename = "ModelVariables")]
     model_variables: Option<RawVariables>,
     #[serde(rename = "ModelStructure")]
@@ -49,18 +49,6 @@ struct RawCoSimulation {
     needs_execution_tool: Option<bool>,
     #[serde(rename = "@providesDirectionalDerivatives")]
     provides_directional_derivatives: Option<bool>,
-}
-
-#[derive(Deserialize)]
-struct RawDefaultExperiment {
-    #[serde(rename = "@startTime")]
-    start_time: Option<f64>,
-    #[serde(rename = "@stopTime")]
-    stop_time: Option<f64>,
-    #[serde(rename = "@tolerance")]
-    tolerance: Option<f64>,
-    #[serde(rename = "@stepSize")]
-    step_size: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -263,12 +251,7 @@ impl ModelDescription {
             description: raw.description,
             generation_tool: raw.generation_tool,
             co_simulation,
-            default_experiment: raw.default_experiment.map(|d| DefaultExperimentInfo {
-                start_time: d.start_time,
-                stop_time: d.stop_time,
-                tolerance: d.tolerance,
-                step_size: d.step_size,
-            }),
+            default_experiment: raw.default_experiment,
             variables,
             outputs,
             declared: Declared::read(xml).context("modelDescription.xml (FMI 3.0)")?,

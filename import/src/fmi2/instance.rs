@@ -15,7 +15,7 @@ use legsim_model::Status;
 use super::callback::logger_callback;
 use super::library::{Library, null_state};
 use crate::component::{Component, InstanceOptions};
-use crate::error::{CallError, ImportError};
+use crate::error::{CallError, ImportError, c_string};
 use crate::log::{LogLine, LogSink, status_from_raw};
 
 unsafe extern "C" {
@@ -81,10 +81,6 @@ fn file_uri(dir: &Path) -> String {
         uri.push('/');
     }
     uri
-}
-
-fn c_string(what: &str, text: &str) -> Result<CString, ImportError> {
-    CString::new(text).map_err(|_| ImportError::Invalid(format!("{what} contains a NUL byte")))
 }
 
 impl Instance {

@@ -1,7 +1,7 @@
 //! One FMI 3.0 Co-Simulation instance behind a safe API, and the logger callback that feeds
 //! its [`LogSink`].
 
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::{CStr, c_char, c_int, c_void};
 use std::path::Path;
 use std::ptr::NonNull;
 use std::sync::Arc;
@@ -10,7 +10,7 @@ use legsim_model::Status;
 
 use super::library::{GetFn, Library, SetFn, StatusFn};
 use crate::component::Component;
-use crate::error::{CallError, ImportError};
+use crate::error::{CallError, ImportError, c_string};
 use crate::log::{LogLine, LogSink, c_text, status_from_raw};
 
 unsafe extern "C" fn log_message(
@@ -60,10 +60,6 @@ pub struct Instance {
 // The standard allows an instance to be used from another thread as long as calls are not
 // concurrent; `&mut self` on every call guarantees that.
 unsafe impl Send for Instance {}
-
-fn c_string(what: &str, text: &str) -> Result<CString, ImportError> {
-    CString::new(text).map_err(|_| ImportError::Invalid(format!("{what} contains a NUL byte")))
-}
 
 impl Instance {
     /// `fmi3InstantiateCoSimulation` (no event mode, no early return).
