@@ -2,17 +2,14 @@
 //! (with twice the rejections, restores and substeps) costs no more allocations. One test in
 //! its own binary, so that no concurrent test disturbs the per-thread count.
 
-use std::fs;
-
 use legsim_cosim::{Package, Rollback, RunOptions, run};
-use legsim_test_models::harness;
+use legsim_test_models::harness::{self, TestFmu};
 
 #[global_allocator]
 static ALLOCATOR: fmi2::testing::CountingAllocator = fmi2::testing::CountingAllocator;
 
-const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="test">
-<ssd:System name="s">
+/// FirstOrder and Gain in a loop (the system body of `harness::system_dir`).
+const LOOP: &str = r#"
 <ssd:Elements>
   <ssd:Component name="ode" source="resources/FirstOrder.fmu"/>
   <ssd:Component name="gain" source="resources/Gain.fmu"/>
@@ -21,9 +18,6 @@ const SSD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
   <ssd:Connection startElement="ode" startConnector="x" endElement="gain" endConnector="u"/>
   <ssd:Connection startElement="gain" startConnector="y" endElement="ode" endConnector="u"/>
 </ssd:Connections>
-</ssd:System>
-<ssd:DefaultExperiment startTime="0" stopTime="1"/>
-</ssd:SystemStructureDescription>
 "#;
 
 /// Set in the child process that does the counting.
@@ -55,12 +49,11 @@ fn rejections_restores_and_substeps_allocate_nothing() {
         );
         return;
     }
-    let dir = tempfile::tempdir().unwrap();
-    let resources = dir.path().join("resources");
-    fs::create_dir_all(&resources).unwrap();
-    harness::first_order_fmu(&resources);
-    harness::gain_fmu(&resources);
-    fs::write(dir.path().join("SystemStructure.ssd"), SSD).unwrap();
+    let dir = harness::system_dir(
+        &[TestFmu::FirstOrder, TestFmu::Gain],
+        LOOP,
+        &harness::experiment(1.0),
+    );
     let package = Package::open(dir.path()).unwrap();
     let options = |stop: f64| RunOptions {
         stop_time: Some(stop),
