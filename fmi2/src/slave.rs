@@ -385,13 +385,7 @@ impl<M: Model> Instance<M> {
         for (i, &vr) in vrs.iter().enumerate() {
             let var = &info.variables[vr as usize];
             previous[i] = (var.get)(&self.model);
-            // An input without bounds needs no check (the common case: a master's every step),
-            // so its setter is called directly.
-            let stored = match var.set {
-                Some(set) if var.admits_any() => set(&mut self.model, value(i)),
-                _ => var.write(&mut self.model, value(i)),
-            };
-            if let Err(reason) = stored {
+            if let Err(reason) = var.write(&mut self.model, value(i)) {
                 for (j, &undo) in vrs[..i].iter().enumerate().rev() {
                     let var = &info.variables[undo as usize];
                     let restored = var.set.map(|set| set(&mut self.model, previous[j]));

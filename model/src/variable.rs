@@ -125,8 +125,8 @@ pub struct Variable<M> {
     pub depends_on: &'static [&'static str],
     /// For String variables: getter, setter and start text; `None` for the other types.
     pub text: Option<TextAccess<M>>,
-    /// [`Variable::admits_any`], kept by the constructors and the builder methods so that a
-    /// layer's hot path tests one flag (`validate` holds it against the fields).
+    /// [`Variable::admits_any`], kept by the constructors and the builder methods so that
+    /// `check` tests one flag for an unbounded input (`validate` holds it against the fields).
     unbounded: bool,
 }
 
@@ -221,7 +221,8 @@ impl<M> Variable<M> {
     }
 
     /// Whether [`Variable::check`] accepts every value (NaN included): a Real that is not a
-    /// parameter and has no bound. A layer's hot path may then call the setter directly.
+    /// parameter and has no bound. `check` then tests only this flag (a master's every input
+    /// set, in either shell).
     #[inline]
     pub fn admits_any(&self) -> bool {
         self.unbounded
@@ -241,11 +242,13 @@ impl<M> Variable<M> {
     /// so a few comparisons and no call.
     #[inline]
     fn admits(&self, x: f64) -> bool {
-        (self.causality != Causality::Parameter || x.is_finite())
-            && (self.var_type == VarType::Real || x.fract() == 0.0 || !x.is_finite())
-            && self.min.is_none_or(|lo| x >= lo)
-            && self.max.is_none_or(|hi| x <= hi)
-            && self.above.is_none_or(|lo| x > lo)
+        // An unbounded input (a master's every step) admits every value: one flag test.
+        self.unbounded
+            || ((self.causality != Causality::Parameter || x.is_finite())
+                && (self.var_type == VarType::Real || x.fract() == 0.0 || !x.is_finite())
+                && self.min.is_none_or(|lo| x >= lo)
+                && self.max.is_none_or(|hi| x <= hi)
+                && self.above.is_none_or(|lo| x > lo))
     }
 
     /// Why [`Variable::admits`] refused `x`, in the order of the rules.
@@ -273,9 +276,7 @@ impl<M> Variable<M> {
 
     /// [`Variable::check`], then the setter: how every tool writes a value (the FMI layers, the
     /// parameter sets, the tests). `Err` when the value is refused or there is no setter.
-    // Not inlined: the layers' hot path for unbounded inputs calls the setter itself
-    // (`admits_any`), and this body would only crowd it.
-    #[inline(never)]
+    #[inline]
     pub fn write(&self, model: &mut M, x: f64) -> Result<(), String> {
         let Some(set) = self.set else {
             return Err(format!("{} cannot be set", self.name));
