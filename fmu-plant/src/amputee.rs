@@ -34,6 +34,14 @@ pub const STRIKE_THRESHOLD: f64 = 20.0;
 /// The prosthetic leg's phase at the start: late swing (the start posture has its hip flexed 30
 /// deg ahead of the stance leg).
 pub const START_PHASE: f64 = 0.85;
+/// A heel strike counts only once the phase has reached this: a stance lasts about 60 % of a
+/// stride (Winter 2009, table A.1: toe-off at 60 %), so a foot that leaves the belt and lands
+/// again before half the stride has bounced in stance. Without it, a bounce 0.12 s after a
+/// strike was taken for a 0.12 s stride and the knee's reference ran through a stride in that
+/// time (measured with the paper's set B; the walker fell 0.4 s later). Assumption; any value
+/// between the longest bounce (0.1 of a stride) and the shortest swing start (0.55) behaves the
+/// same on the committed walks.
+pub const STRIKE_ARMING_PHASE: f64 = 0.5;
 /// Phases are held below this when a stride lasts longer than the previous one.
 const PHASE_CEILING: f64 = 0.999;
 
@@ -239,10 +247,16 @@ impl Amputee {
     }
 
     /// A prosthetic heel strike ends the stride: the phase restarts and the next stride is
-    /// expected to last as long as this one.
+    /// expected to last as long as this one. A reloading before [`STRIKE_ARMING_PHASE`] is the
+    /// foot bouncing in stance, not a new stride.
     fn count_strike(&mut self) {
         let loaded = self.walker.grf()[Side::Right as usize][1] >= STRIKE_THRESHOLD;
-        if loaded && !self.loaded {
+        self.register_load(loaded);
+    }
+
+    /// The strike rule on the prosthetic foot's load at `self.time`.
+    fn register_load(&mut self, loaded: bool) {
+        if loaded && !self.loaded && self.phase() >= STRIKE_ARMING_PHASE {
             if self.strikes > 0 {
                 self.stride = self.time - self.last_strike;
             }
@@ -304,5 +318,48 @@ impl Amputee {
             hip_x: q[X],
             handrail_force: 0.0,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn amputee() -> Amputee {
+        let physics = crate::parameters::Parameters::DEFAULT.physics(0.0);
+        let subject = subject(
+            &physics,
+            (68.0, 1.7),
+            0.0,
+            neuromuscular_subject::gains::amputee(),
+        );
+        Amputee::new(&physics, subject)
+    }
+
+    /// Loads at the given times (s), each 10 ms long, from the start posture.
+    fn load_at(a: &mut Amputee, times: &[f64]) {
+        for k in 0..3000 {
+            a.time = k as f64 * 1e-3;
+            let loaded = times.iter().any(|&t| a.time >= t && a.time < t + 0.01);
+            a.register_load(loaded);
+        }
+    }
+
+    #[test]
+    fn a_bounce_in_stance_is_not_a_stride() {
+        // Strikes at 0.2 and 1.5 s (a 1.3 s stride), the foot bouncing 0.12 s after the second.
+        let mut a = amputee();
+        load_at(&mut a, &[0.2, 1.5, 1.62]);
+        assert_eq!(a.strikes, 2);
+        assert!((a.stride - 1.3).abs() < 1e-9, "stride {}", a.stride);
+        assert!((a.last_strike - 1.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_strike_after_half_a_stride_counts() {
+        let mut a = amputee();
+        load_at(&mut a, &[0.2, 1.5, 2.2]);
+        assert_eq!(a.strikes, 3);
+        assert!((a.stride - 0.7).abs() < 1e-9, "stride {}", a.stride);
     }
 }
