@@ -507,6 +507,14 @@ impl<M: Core> Adapter<M> {
         let status = guarded(|| model.do_step(t, h, &mut Sink::<M, W>::new(ctx)));
         self.dirty = false;
         self.parameters_dirty = false;
+        if status == Ok(Status::Discard) && self.model.terminated() {
+            // The step is complete and the model ends the run (FMI 3.0, 4.2.1).
+            context.set_time(t + h);
+            return Ok(CSDoStepResult {
+                terminate_simulation: true,
+                ..CSDoStepResult::completed(t + h)
+            });
+        }
         self.settle(&*context, "fmi3DoStep", status)?;
         context.set_time(t + h);
         Ok(CSDoStepResult::completed(t + h))

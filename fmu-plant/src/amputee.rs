@@ -139,6 +139,18 @@ impl Amputee {
         }
     }
 
+    /// How the experiment ended, if it did: the subject fell (the walker's rule) or stepped off
+    /// the belt (its hip more than `OFF_THE_BELT` from the belt's middle).
+    pub fn ended(&self) -> Option<&'static str> {
+        if self.walker.fallen() {
+            Some("fell")
+        } else if self.walker.off_the_belt() {
+            Some("stepped off the belt")
+        } else {
+            None
+        }
+    }
+
     /// The gait phase now.
     pub fn phase(&self) -> f64 {
         ((self.time - self.last_strike) / self.stride).clamp(0.0, PHASE_CEILING)

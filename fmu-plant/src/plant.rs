@@ -264,11 +264,10 @@ impl Model for Plant {
         self.state.time = current_time;
         self.out = match &mut self.amputee {
             Some(a) => {
-                let ok = a.advance(&self.physics, self.command, step_size);
-                if !ok || a.walker().fallen() {
+                if !a.advance(&self.physics, self.command, step_size) {
                     log.error(format_args!(
-                        "the subject {} at t = {current_time}: check the prosthesis's parameters and its controller",
-                        if ok { "fell" } else { "diverged" }
+                        "the subject diverged at t = {current_time}: check the prosthesis's \
+                         parameters and its controller"
                     ));
                     return Status::Error;
                 }
@@ -291,7 +290,27 @@ impl Model for Plant {
         };
         self.state.samples += 1;
         self.out.heel_force += self.physics.variability.heel_noise(self.state.samples);
-        self.outputs_status(log)
+        let status = self.outputs_status(log);
+        match self.amputee.as_ref().and_then(Amputee::ended) {
+            Some(how) if status <= Status::Warning => {
+                log.log(
+                    Status::Discard,
+                    "logStatusDiscard",
+                    format_args!(
+                        "the subject {how} at t = {}: the experiment ends here (the plant asks \
+                         to terminate the simulation; its outputs are those at this time)",
+                        current_time + step_size
+                    ),
+                );
+                Status::Discard
+            }
+            _ => status,
+        }
+    }
+
+    /// The neuromuscular subject fell or stepped off the belt ([`Amputee::ended`]).
+    fn terminated(&self) -> bool {
+        self.amputee.as_ref().and_then(Amputee::ended).is_some()
     }
 
     /// d output / d input at a communication point: exactly 0. Every output is a function of

@@ -61,13 +61,21 @@ pub trait Component {
     fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), CallError>;
     /// Writes String variables; a text with a NUL byte is refused before the call.
     fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), CallError>;
-    /// One communication step from `time` by `step`; Discard is an error.
+    /// One communication step from `time` by `step`; Discard is an error, unless the FMU asks
+    /// to end the simulation with it ([`Component::ended`]).
     fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
     /// [`Component::do_step`] that returns `Ok(Status::Discard)` instead of an error, for a
     /// master that retries the step. Backends that cannot report Discard usefully keep
     /// `do_step`'s behaviour (the default).
     fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
         self.do_step(time, step)
+    }
+    /// The time the FMU's outputs are at when it asked, in its last step, to end the
+    /// simulation (FMI 2.0: `fmi2Discard`, then `fmi2Terminated` true and
+    /// `fmi2LastSuccessfulTime`; FMI 3.0: `terminateSimulation`, the step's end). That step
+    /// returned `Ok(Status::Discard)`; the instance may still be read and terminated.
+    fn ended(&self) -> Option<f64> {
+        None
     }
 }
 
@@ -226,6 +234,13 @@ impl Component for Instance {
         match self {
             Instance::Fmi2(i) => i.recent_log(),
             Instance::Fmi3(i) => i.recent_log(),
+        }
+    }
+
+    fn ended(&self) -> Option<f64> {
+        match self {
+            Instance::Fmi2(i) => i.ended(),
+            Instance::Fmi3(i) => i.ended(),
         }
     }
 }

@@ -51,6 +51,15 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Advance from `current_time` by `step_size`, leaving the outputs at the new time.
     fn do_step(&mut self, current_time: f64, step_size: f64, log: &mut dyn Logger) -> Status;
 
+    /// The model asks to end the simulation: its `do_step` returned [`Status::Discard`] with
+    /// this true, its outputs at the step's end. The layers say so as the standard does (FMI
+    /// 2.0: `fmi2Discard`, then `fmi2GetBooleanStatus(fmi2Terminated)` true and
+    /// `fmi2LastSuccessfulTime` the step's end; FMI 3.0: `terminateSimulation` with fmi3OK),
+    /// and a master ends the run there (fmpy and `legsim run` do). The default never asks.
+    fn terminated(&self) -> bool {
+        false
+    }
+
     /// Partial derivative d unknown / d known at the current point, for
     /// `fmi2GetDirectionalDerivative`; `None` where not provided.
     fn partial_derivative(&mut self, _unknown: u32, _known: u32) -> Option<f64> {

@@ -34,6 +34,9 @@ pub const SHORT_DELAY: f64 = 0.005;
 pub const LOAD_FILTER: f64 = 0.02;
 /// The shortest substep the delay record is sized for (s).
 pub const MIN_SUBSTEP: f64 = 5e-5;
+/// Distance of the hip from the belt's middle at which the subject has stepped off the belt
+/// (m): an assumption, about half a treadmill belt's length. It ends a walk as a fall does.
+pub const OFF_THE_BELT: f64 = 1.0;
 
 /// Per leg in the sensor snapshot: 7 forces, 7 fibre lengths, knee, knee rate, stance, load.
 const LEG_SIGNALS: usize = 18;
@@ -400,6 +403,11 @@ impl Walker {
         let leg = self.subject.body.legs[0];
         self.q[Y] < 0.5 * (leg.thigh_length + leg.shank_length)
             || self.q[PITCH].abs() > std::f64::consts::FRAC_PI_3
+    }
+
+    /// Whether the hip is farther than [`OFF_THE_BELT`] from the belt's middle.
+    pub fn off_the_belt(&self) -> bool {
+        self.q[X].abs() > OFF_THE_BELT
     }
 
     /// Every present unit's force (N) at the current fibre lengths and the joint torques they

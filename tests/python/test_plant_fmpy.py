@@ -1,6 +1,10 @@
 """ProsthesisPlant.fmu in fmpy: validation, the contract's variables, and the plant alone under
 a recorded torque (zero, and a PD law on Winter's ankle angle) for a few strides."""
 
+import csv
+import re
+import subprocess
+
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -109,3 +113,33 @@ def test_plant_alone_with_recorded_torque(plant_fmu, law):
                        rtol=1e-9, atol=1e-9)
     if law != "zero":
         assert np.ptp(res["applied_torque"]) > 10.0
+
+
+def test_a_fall_ends_the_run_in_fmpy_and_legsim_alike(legsim, plant_fmu, tmp_path):
+    """The neuromuscular subject (subject = 2) with no ankle torque does not walk for long: the
+    plant then asks to end the simulation (fmi2Discard, fmi2Terminated true, its outputs at the
+    step's end) and both masters stop there, rows and values equal."""
+    stop = 10.0
+    out = ["hip_x", "trunk_pitch", "grf_y", "intact_grf_y"]
+    theirs = simulate_fmu(str(plant_fmu), stop_time=stop, step_size=STEP, output_interval=STEP,
+                          start_values={"subject": 2}, output=out)
+    end = float(theirs["time"][-1])
+    assert 0.5 < end < stop - 1.0, end
+    csv_path = tmp_path / "fall.csv"
+    run = subprocess.run([str(legsim), "run", str(plant_fmu), "--param", "subject=2",
+                          "--stop-time", str(stop), "--step", str(STEP), "--out", str(csv_path)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    said = re.search(r"instance '\w+' ended the simulation at t = ([0-9.e+-]+) s", run.stderr)
+    assert said and abs(float(said.group(1)) - end) < 1e-9, run.stderr
+    with open(csv_path, newline="") as f:
+        rows = list(csv.reader(f))
+    header = [name.split(".", 1)[-1] for name in rows[0]]
+    ours = np.array([[float(x) for x in row] for row in rows[1:]])
+    assert len(ours) == len(theirs)
+    # The communication points differ in their last bits (fmpy adds the step to its time,
+    # legsim multiplies it by the step count), and the walk carries that along: measured 1.7e-10
+    # of the range at most (hip_x).
+    for name in ["time", *out]:
+        a, b = ours[:, header.index(name)], theirs[name]
+        assert np.max(np.abs(a - b)) <= 1e-8 * max(1.0, np.max(np.abs(b))), name

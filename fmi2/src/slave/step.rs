@@ -143,7 +143,8 @@ pub unsafe fn do_step<M: Model>(
             let step = inst.model.do_step(t, h, &mut Sink(&inst.log));
             inst.layer.dirty = false;
             inst.layer.parameters_dirty = false;
-            if step <= Status::Warning {
+            // A model that ends the run completed its step: fmi2LastSuccessfulTime is its end.
+            if step <= Status::Warning || (step == Status::Discard && inst.model.terminated()) {
                 inst.layer.time = t + h;
             }
             let step = inst.settle(F, step, true);
@@ -226,9 +227,10 @@ status_getter!(
     |_, _| None
 );
 status_getter!(
-    /// `fmi2Terminated`: the models never ask to end the simulation.
+    /// `fmi2Terminated`: whether the model asks to end the simulation (`Model::terminated`).
     get_boolean_status, "fmi2GetBooleanStatus", fmi2Boolean,
-    |_, kind| (kind == fmi2StatusKind::fmi2Terminated as c_int).then_some(fmi2False)
+    |inst, kind| (kind == fmi2StatusKind::fmi2Terminated as c_int)
+        .then_some(if inst.model.terminated() { fmi2True } else { fmi2False })
 );
 status_getter!(
     get_string_status,

@@ -6,8 +6,8 @@ use std::ptr::NonNull;
 use std::sync::Arc;
 
 use ::fmi2::types::{
-    fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False, fmi2String, fmi2True, fmi2Type,
-    fmi2ValueReference,
+    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False, fmi2Status,
+    fmi2StatusKind, fmi2String, fmi2True, fmi2Type, fmi2ValueReference,
 };
 
 use legsim_model::Status;
@@ -60,6 +60,9 @@ pub struct Instance {
     /// last `fmi2SetString`: reused, so String calls allocate only when they grow.
     string_pointers: Vec<fmi2String>,
     string_bytes: Vec<u8>,
+    /// Set when the FMU answered an `fmi2Discard` of `fmi2DoStep` with `fmi2Terminated`: the
+    /// time its outputs are at (`fmi2LastSuccessfulTime`).
+    ended: Option<f64>,
 }
 
 // The standard allows an instance to be used from another thread as long as calls are not
@@ -146,6 +149,7 @@ impl Instance {
             states: Vec::new(),
             string_pointers: Vec::new(),
             string_bytes: Vec::new(),
+            ended: None,
         })
     }
 
@@ -349,11 +353,49 @@ impl Instance {
         self.time = time;
         // SAFETY: plain values; the component is live.
         let raw = unsafe { (self.library.functions.do_step)(self.raw(), time, step, fmi2True) };
+        if raw == fmi2Status::fmi2Discard as c_int && self.asks_to_end() {
+            self.ended = Some(self.last_successful_time().unwrap_or(time));
+            return Ok(Status::Discard);
+        }
         let status = self.check("fmi2DoStep", raw, discard_is_error)?;
         if status != Status::Discard {
             self.time = time + step;
         }
         Ok(status)
+    }
+
+    /// After an `fmi2Discard` of `fmi2DoStep`: whether `fmi2GetBooleanStatus(fmi2Terminated)`
+    /// says the FMU ends the simulation (FMI 2.0, 4.2.3). An FMU without the function, or
+    /// whose call fails, does not.
+    fn asks_to_end(&mut self) -> bool {
+        let Some(f) = self.library.functions.get_boolean_status else {
+            return false;
+        };
+        let mut terminated: fmi2Boolean = fmi2False;
+        // SAFETY: a status kind and one writable fmi2Boolean; the component is live.
+        let raw = unsafe {
+            f(
+                self.raw(),
+                fmi2StatusKind::fmi2Terminated as c_int,
+                &mut terminated,
+            )
+        };
+        raw == fmi2Status::fmi2OK as c_int && terminated != fmi2False
+    }
+
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`, if the FMU answers it.
+    fn last_successful_time(&mut self) -> Option<f64> {
+        let f = self.library.functions.get_real_status?;
+        let mut time = f64::NAN;
+        // SAFETY: a status kind and one writable fmi2Real; the component is live.
+        let raw = unsafe {
+            f(
+                self.raw(),
+                fmi2StatusKind::fmi2LastSuccessfulTime as c_int,
+                &mut time,
+            )
+        };
+        (raw == fmi2Status::fmi2OK as c_int && time.is_finite()).then_some(time)
     }
 
     fn missing_state_function(&self, function: &'static str) -> CallError {
@@ -633,6 +675,10 @@ impl Component for Instance {
     /// `fmi2DoStep`, returning `Ok(Status::Discard)` when the FMU discards the step.
     fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
         self.do_step_checked(time, step, false)
+    }
+
+    fn ended(&self) -> Option<f64> {
+        self.ended
     }
 }
 

@@ -61,6 +61,10 @@ pub(super) type SetStringFn = unsafe extern "C" fn(
 ) -> c_int;
 pub(super) type DoStepFn =
     unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> c_int;
+pub(super) type GetBooleanStatusFn =
+    unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Boolean) -> c_int;
+pub(super) type GetRealStatusFn =
+    unsafe extern "C" fn(fmi2Component, c_int, *mut fmi2Real) -> c_int;
 pub(super) type GetStateFn = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int;
 pub(super) type SetStateFn = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> c_int;
 
@@ -89,6 +93,9 @@ pub(super) struct Functions {
     /// without any leave them out).
     pub get_string: Option<GetStringFn>,
     pub set_string: Option<SetStringFn>,
+    /// Asked only after an `fmi2Discard` of `fmi2DoStep` (whether the FMU ends the run).
+    pub get_boolean_status: Option<GetBooleanStatusFn>,
+    pub get_real_status: Option<GetRealStatusFn>,
     pub get_fmu_state: Option<GetStateFn>,
     pub set_fmu_state: Option<SetStateFn>,
     pub free_fmu_state: Option<GetStateFn>,
@@ -132,6 +139,8 @@ fn resolve(library: &libloading::Library, path: &Path) -> Result<Functions, Impo
             do_step: symbol(library, path, "fmi2DoStep")?,
             get_string: optional_symbol(library, "fmi2GetString"),
             set_string: optional_symbol(library, "fmi2SetString"),
+            get_boolean_status: optional_symbol(library, "fmi2GetBooleanStatus"),
+            get_real_status: optional_symbol(library, "fmi2GetRealStatus"),
             get_fmu_state: optional_symbol(library, "fmi2GetFMUstate"),
             set_fmu_state: optional_symbol(library, "fmi2SetFMUstate"),
             free_fmu_state: optional_symbol(library, "fmi2FreeFMUstate"),

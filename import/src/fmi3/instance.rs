@@ -55,6 +55,9 @@ pub struct Instance {
     /// fmi3SetString: reused, so String calls allocate only when they grow.
     string_pointers: Vec<*const c_char>,
     string_bytes: Vec<u8>,
+    /// Set when `fmi3DoStep` returned `terminateSimulation`: the step's end, where the outputs
+    /// are.
+    ended: Option<f64>,
 }
 
 // The standard allows an instance to be used from another thread as long as calls are not
@@ -130,6 +133,7 @@ impl Instance {
             booleans: Vec::new(),
             string_pointers: Vec::new(),
             string_bytes: Vec::new(),
+            ended: None,
         })
     }
 
@@ -283,6 +287,10 @@ impl Component for Instance {
         self.sink.recent()
     }
 
+    fn ended(&self) -> Option<f64> {
+        self.ended
+    }
+
     /// FMI 3.0 has no fmi3SetupExperiment: the times go to `fmi3EnterInitializationMode`.
     fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), CallError> {
         self.start = start;
@@ -410,8 +418,9 @@ impl Component for Instance {
         result
     }
 
-    /// `fmi3DoStep` from `time` by `step`; Discard, a request to terminate and an early
-    /// return are errors for this fixed-step master.
+    /// `fmi3DoStep` from `time` by `step`; Discard and an early return are errors for this
+    /// fixed-step master. A request to terminate ends the run: `Ok(Status::Discard)`, with
+    /// [`Component::ended`] the step's end (as fmpy records it).
     fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError> {
         const F: &str = "fmi3DoStep";
         self.ensure_alive(F)?;
@@ -431,13 +440,15 @@ impl Component for Instance {
                 &mut last,
             )
         };
+        // FMI 3.0, 4.2.1: terminateSimulation may come with fmi3OK, fmi3Warning or fmi3Discard.
+        if terminate && (0..=2).contains(&raw) {
+            self.time = time + step;
+            self.ended = Some(self.time);
+            return Ok(Status::Discard);
+        }
         let status = self.check(F, raw)?;
-        if terminate || early {
-            let why = if terminate {
-                "the FMU asked to terminate the simulation"
-            } else {
-                "the FMU returned early"
-            };
+        if early {
+            let why = "the FMU returned early";
             return Err(self.error(F, raw, Some(format!("{why} (at t = {last} s)"))));
         }
         self.time = time + step;

@@ -89,7 +89,8 @@ pub struct RunSummary {
     pub rows: u64,
     /// The time of the first row, s.
     pub start_time: f64,
-    /// The time of the last row, s: the last communication point not after the stop time.
+    /// The time of the last row, s: the last communication point not after the stop time, or
+    /// where an FMU ended the run ([`RunSummary::ended`]).
     pub stop_time: f64,
     /// The communication step, s.
     pub step: f64,
@@ -99,6 +100,40 @@ pub struct RunSummary {
     pub rejected_steps: u64,
     /// Accepted steps shorter than the communication step (0 without rollback).
     pub substeps: u64,
+    /// The FMU that asked to end the run before the stop time, if one did.
+    pub ended: Option<Ended>,
+}
+
+/// An FMU asked to end the simulation (FMI 2.0: `fmi2Discard` from `fmi2DoStep`, then
+/// `fmi2Terminated` true; FMI 3.0: `terminateSimulation`). The run stops there as fmpy's does:
+/// the rows up to the step, then one row at [`Ended::time`], and every instance terminated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ended {
+    /// The instance that asked.
+    pub instance: String,
+    /// The time of the last row: FMI 2.0's `fmi2LastSuccessfulTime` (the step's start if the
+    /// FMU does not answer), FMI 3.0's step end.
+    pub time: f64,
+}
+
+impl std::fmt::Display for Ended {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "instance '{}' ended the simulation at t = {} s",
+            self.instance, self.time
+        )
+    }
+}
+
+/// The first instance (in order) that asked to end the run in its last step.
+fn ended_by(instances: &[Instance]) -> Option<Ended> {
+    instances.iter().find_map(|i| {
+        i.ended().map(|time| Ended {
+            instance: i.name().to_owned(),
+            time,
+        })
+    })
 }
 
 fn instantiate_all(
@@ -153,7 +188,7 @@ fn loop_body<W: Write>(
     instances: &mut [Instance],
     recorder: &mut Recorder<W>,
     progress: &mut Progress,
-) -> Result<()> {
+) -> Result<Option<Ended>> {
     for n in 0..=plan.steps {
         let t = plan.start + n as f64 * plan.step;
         stages::couple(&mut plan.stages, instances)?;
@@ -166,9 +201,25 @@ fn loop_body<W: Write>(
         for instance in instances.iter_mut() {
             instance.do_step(t, plan.step)?;
         }
+        if let Some(ended) = ended_by(instances) {
+            record_end(plan, instances, recorder, &ended)?;
+            return Ok(Some(ended));
+        }
         progress.update(n);
     }
-    Ok(())
+    Ok(None)
+}
+
+/// The last row, at the time an FMU ended the run.
+fn record_end<W: Write>(
+    plan: &mut Plan,
+    instances: &mut [Instance],
+    recorder: &mut Recorder<W>,
+    ended: &Ended,
+) -> Result<()> {
+    stages::read_outputs(&mut plan.stages, instances)?;
+    plan.recording.read(instances)?;
+    Ok(recorder.row_cells(ended.time, plan.recording.values(&plan.stages))?)
 }
 
 /// Runs the system in `package` and streams the CSV to `out`. On a failure the rows so far
@@ -221,7 +272,8 @@ pub fn run<W: Write>(package: &Package, options: &RunOptions, out: W) -> Result<
     let freed = control.as_mut().map(|c| c.free_states(&mut instances));
     let flushed = recorder.flush();
     let rows = recorder.rows();
-    result.with_context(|| format!("co-simulation stopped; {rows} rows were written"))?;
+    let ended =
+        result.with_context(|| format!("co-simulation stopped; {rows} rows were written"))?;
     flushed?;
     freed.transpose()?;
     for instance in &mut instances {
@@ -230,11 +282,14 @@ pub fn run<W: Write>(package: &Package, options: &RunOptions, out: W) -> Result<
     Ok(RunSummary {
         rows,
         start_time: plan.start,
-        stop_time: plan.start + plan.steps as f64 * plan.step,
+        stop_time: ended
+            .as_ref()
+            .map_or(plan.start + plan.steps as f64 * plan.step, |e| e.time),
         step: plan.step,
         columns: plan.recording.columns.clone(),
         rejected_steps: control.as_ref().map_or(0, |c| c.rejected_steps),
         substeps: control.as_ref().map_or(0, |c| c.substeps),
+        ended,
     })
 }
 

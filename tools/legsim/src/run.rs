@@ -123,6 +123,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(path) => legsim_cosim::run_to_output(&package, &options, path)?,
         None => legsim_cosim::run(&package, &options, std::io::stdout().lock())?,
     };
+    if let Some(ended) = &summary.ended {
+        eprintln!("legsim run: {ended}, before the stop time; the rows up to it are kept");
+    }
     if let Some(path) = &args.out {
         eprintln!(
             "legsim run: {} rows ({} columns) from t = {} to {} s, step {} s -> {}",

@@ -103,9 +103,7 @@ impl WalkOptions {
 /// Sample interval of the trace (s).
 pub const SAMPLE: f64 = 1e-3;
 
-/// Distance of the hip from the belt's middle at which the subject has stepped off the belt
-/// (m): an assumption, about half a treadmill belt's length. It ends the walk as a fall does.
-pub const OFF_THE_BELT: f64 = 1.0;
+pub use neuromuscular_subject::walker::OFF_THE_BELT;
 
 /// A walk's samples (SI units; angles in degrees in the conventions of the plant: hip and knee
 /// flexion, ankle dorsiflexion positive).
@@ -273,8 +271,14 @@ fn walk_amputee(gains: &Gains, options: &WalkOptions, paper: Option<PaperSet>) -
                 tau
             }
         };
+        // The plant ends the experiment (Discard) when the subject falls, which ends the walk
+        // before this sample, or steps off the belt, which the check below ends after it.
         let stepped = info.variables[torque].write(&mut plant, tau).is_ok()
-            && plant.do_step(now, SAMPLE, &mut log) == Status::Ok;
+            && match plant.do_step(now, SAMPLE, &mut log) {
+                Status::Ok => true,
+                Status::Discard => plant.amputee().is_some_and(|a| !a.walker().fallen()),
+                _ => false,
+            };
         if !stepped {
             t.fell_at = Some(k as f64 * SAMPLE);
             break;

@@ -41,6 +41,16 @@ impl Stage {
     /// Gets the sources, copies, sets the targets: all reads come before the first set.
     #[inline]
     fn execute(&mut self, instances: &mut [Instance]) -> Result<(), CallError> {
+        self.read_and_copy(instances)?;
+        for (buffers, instance) in self.writes.iter().zip(instances.iter_mut()) {
+            buffers.write(instance)?;
+        }
+        Ok(())
+    }
+
+    /// Gets the sources and copies them into the targets' buffers, setting nothing.
+    #[inline]
+    fn read_and_copy(&mut self, instances: &mut [Instance]) -> Result<(), CallError> {
         for (buffers, instance) in self.reads.iter_mut().zip(instances.iter_mut()) {
             buffers.read(instance)?;
         }
@@ -54,9 +64,6 @@ impl Stage {
                 // In place: allocates only when a longer text than before arrives.
                 Kind::Text => dst.text[c.to_slot.index].clone_from(&src.text[c.from_slot.index]),
             }
-        }
-        for (buffers, instance) in self.writes.iter().zip(instances.iter_mut()) {
-            buffers.write(instance)?;
         }
         Ok(())
     }
@@ -229,6 +236,18 @@ pub(super) fn build_stages(
 pub(super) fn couple(stages: &mut [Stage], instances: &mut [Instance]) -> Result<(), CallError> {
     for stage in stages {
         stage.execute(instances)?;
+    }
+    Ok(())
+}
+
+/// [`couple`] without the sets, for the last row of a run an FMU ended: after its
+/// `fmi2Discard` the standard allows gets on it, not sets (FMI 2.0, 4.3.2's state machine).
+pub(super) fn read_outputs(
+    stages: &mut [Stage],
+    instances: &mut [Instance],
+) -> Result<(), CallError> {
+    for stage in stages {
+        stage.read_and_copy(instances)?;
     }
     Ok(())
 }

@@ -16,11 +16,11 @@ use anyhow::{Context, Result, bail};
 use fmi2::Status;
 use legsim_import::{ModelDescription, SavedState};
 
-use super::Plan;
 use super::buffers::Kind;
 use super::members::Member;
 use super::progress::Progress;
-use super::stages::{Link, Stage, couple, link_name};
+use super::stages::{Link, Stage, couple, link_name, read_outputs};
+use super::{Ended, Plan, ended_by};
 use crate::recorder::Recorder;
 use legsim_import::component::Instance;
 
@@ -215,7 +215,7 @@ impl StepControl {
         instances: &mut [Instance],
         recorder: &mut Recorder<W>,
         progress: &mut Progress,
-    ) -> Result<()> {
+    ) -> Result<Option<Ended>> {
         couple(&mut plan.stages, instances)?;
         for n in 0..=plan.steps {
             let t = plan.start + n as f64 * plan.step;
@@ -226,9 +226,14 @@ impl StepControl {
             }
             crate::interrupt::check()?;
             self.macro_step(plan, instances, n)?;
+            if let Some(ended) = ended_by(instances) {
+                plan.recording.read(instances)?;
+                recorder.row_cells(ended.time, plan.recording.values(&plan.stages))?;
+                return Ok(Some(ended));
+            }
             progress.update(n);
         }
-        Ok(())
+        Ok(None)
     }
 
     /// `[t_n, t_n + H]` in substeps of `H / 2^k`, each saved, tried, and undone if rejected.
@@ -245,6 +250,9 @@ impl StepControl {
                 let t = plan.start + (n as f64 * full as f64 + done as f64) * unit;
                 let h = units as f64 * unit;
                 let Some(rejection) = self.attempt(plan, instances, t, h, units, full)? else {
+                    if ended_by(instances).is_some() {
+                        return Ok(());
+                    }
                     done += units;
                     self.substeps += u64::from(units < full);
                     if self.may_grow() {
@@ -310,12 +318,18 @@ impl StepControl {
         full: u64,
     ) -> Result<Option<Rejection>> {
         for (i, instance) in instances.iter_mut().enumerate() {
-            if instance.try_do_step(t, h)? == Status::Discard {
+            // A discard that ends the run is no rejection: the run stops after this step.
+            if instance.try_do_step(t, h)? == Status::Discard && instance.ended().is_none() {
                 self.stepped = i + 1;
                 return Ok(Some(Rejection::Discard(i)));
             }
         }
         self.stepped = instances.len();
+        if ended_by(instances).is_some() {
+            // The last row's reads; an instance that ended takes no more sets.
+            read_outputs(&mut plan.stages, instances)?;
+            return Ok(None);
+        }
         // The coupling the next step needs anyway; its reads are the outputs at t + h.
         couple(&mut plan.stages, instances)?;
         let Some(tol) = self.tolerance else {
