@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ProsthesisPlant" guid="{8ea1c871-fbc8-8fe9-bfb5-1b210ed0abd0}" description="Planar powered transfemoral prosthesis (Open-Source Leg ankle drive with its speed-torque envelope and range-of-motion stops, PD-controlled knee) on a treadmill, residual limb prescribed from a normative stride or walking under the subject&apos;s hip impedance (residual_limb), gait2d foot contact, seeded human variability" author="legsim contributors" version="0.5.0" copyright="legsim contributors" license="MIT OR Apache-2.0" generationTool="legsim-fmi2 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ProsthesisPlant" guid="{dc711513-f4fb-8cd5-bc99-4f759aae113a}" description="Planar powered transfemoral prosthesis (Open-Source Leg ankle drive with its speed-torque envelope and range-of-motion stops, PD-controlled knee) on a treadmill, residual limb prescribed from a normative stride or walking under the subject&apos;s hip impedance (residual_limb), gait2d foot contact, seeded human variability" author="legsim contributors" version="0.6.0" copyright="legsim contributors" license="MIT OR Apache-2.0" generationTool="legsim-fmi2 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ProsthesisPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -394,6 +394,90 @@
     <ScalarVariable name="residual_activation_hfl" valueReference="109" description="activation of the residual hip flexors, 0.01-1 (subject = 2; 0 otherwise)" causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
+    <ScalarVariable name="gain_sol_force" valueReference="110" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0512896033973795" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_ta_length" valueReference="111" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3.6044014712060632" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_sol_ta" valueReference="112" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.2877720641298456" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_gas_force" valueReference="113" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.5283373206270673" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_vas_force" valueReference="114" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.5779147538169447" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_vas_prestimulation" valueReference="115" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.15853368266861054" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_knee_overextension" valueReference="116" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.4796247834403886" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_ham_force" valueReference="117" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.9660303337114812" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_glu_force" valueReference="118" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3206074751508035" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_trunk_position" valueReference="119" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="4.068290552018325" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_trunk_speed" valueReference="120" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.39663255147164306" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_glu_share" valueReference="121" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.203561949522288" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_balance_prestimulation" valueReference="122" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.030755888012395854" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_hfl_length" valueReference="123" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.27542460798870627" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_hfl_length_offset" valueReference="124" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.48013135287661923" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_ham_hfl" valueReference="125" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.9729406007646191" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_ham_length_offset" valueReference="126" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="2.071532874133422" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_hfl_lean" valueReference="127" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3863582710766223" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_ham_swing_force" valueReference="128" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.4540635701097535" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_glu_swing_force" valueReference="129" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3184304458171925" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_placement_position" valueReference="130" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.3655631670391349" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_placement_speed" valueReference="131" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.007818437782892533" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_leg_angle" valueReference="132" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.4126022006090688" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_placement_lead" valueReference="133" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.03167580108447544" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_placement_velocity" valueReference="134" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1145610907810766" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_trunk_lean" valueReference="135" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0831359697695128" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_belt_position" valueReference="136" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.1465877700139854" min="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gain_belt_velocity" valueReference="137" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.041650731935386286" min="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -455,62 +539,62 @@
       <Unknown index="110" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="2" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="3" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="4" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="5" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="6" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="7" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="8" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="9" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="10" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="11" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="12" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="13" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="14" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="15" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="16" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="17" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="18" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="19" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="20" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="21" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="22" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="23" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="24" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="25" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="62" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="63" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="64" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="65" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="80" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="81" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="82" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="83" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="84" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="85" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="86" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="87" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="88" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="91" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="93" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="94" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="95" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="96" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="97" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="98" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="99" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="100" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="101" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="102" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="103" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="104" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="105" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="106" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="107" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="108" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="109" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
-      <Unknown index="110" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92"/>
+      <Unknown index="2" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="3" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="4" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="5" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="6" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="7" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="8" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="9" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="10" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="11" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="12" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="13" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="14" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="15" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="16" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="17" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="18" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="19" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="20" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="21" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="22" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="23" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="24" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="25" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="62" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="63" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="64" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="65" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="80" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="81" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="82" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="83" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="84" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="85" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="86" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="87" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="88" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="91" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="93" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="94" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="95" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="96" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="97" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="98" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="99" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="100" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="101" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="102" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="103" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="104" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="105" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="106" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="107" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="108" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="109" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="110" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -22,6 +22,7 @@ pub use crate::parameters::{KneeRange, Parameters};
 use crate::system::{Physics, Rig, Snapshot, State, learn_feedforward};
 use crate::walker::{Feedforward, ResidualLimb};
 use neuromuscular_subject::body::{Joint, PITCH, Side, X};
+use neuromuscular_subject::reflex::Gains;
 
 /// The ProsthesisPlant model.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -362,6 +363,60 @@ impl Plant {
 
 /// The activation of unit `M` (in `Muscle` order) on side `S` (in `Side` order), 0 without the
 /// neuromuscular subject.
+/// The neuromuscular subject's gain `I` ([`Gains::NAMES`]); the committed amputee gains until
+/// one is set.
+fn gain<const I: usize>(m: &Plant) -> f64 {
+    Gains::GET[I](
+        &m.params
+            .subject_gains
+            .unwrap_or_else(neuromuscular_subject::gains::amputee),
+    )
+}
+
+fn set_gain<const I: usize>(m: &mut Plant, x: f64) -> Result<(), String> {
+    let gains = m
+        .params
+        .subject_gains
+        .get_or_insert_with(neuromuscular_subject::gains::amputee);
+    Gains::SET[I](gains, x);
+    Ok(())
+}
+
+/// The subject's gains as fixed parameters `gain_<name>` from value reference `first` on,
+/// their start values the committed amputee gains (subject/gains/amputee.json).
+fn gain_parameters(first: u32) -> Vec<(u32, Variable<Plant>)> {
+    macro_rules! each_gain {
+        ($($i:literal)*) => {
+            [$((gain::<$i> as Getter<Plant>, set_gain::<$i> as Setter<Plant>)),*]
+        };
+    }
+    let accessors =
+        each_gain!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27);
+    const _: () = assert!(neuromuscular_subject::reflex::COUNT == 28);
+    let start = neuromuscular_subject::gains::amputee().values();
+    accessors
+        .into_iter()
+        .enumerate()
+        .map(|(i, (get, set))| {
+            let variable = Variable::real(
+                Gains::PARAMETER_NAMES[i],
+                Causality::Parameter,
+                Variability::Fixed,
+                get,
+            )
+            .start(start[i])
+            .setter(set)
+            .min(0.0)
+            .description(
+                "a reflex or supraspinal gain of the neuromuscular subject (subject = 2; \
+                 neuromuscular-subject's README names each); start: the committed amputee gains, \
+                 found with an ideal biological ankle",
+            );
+            (first + i as u32, variable)
+        })
+        .collect()
+}
+
 fn activation<const S: usize, const M: usize>(m: &Plant) -> f64 {
     m.subject_output(|w| w.muscles()[S][M].activation)
 }
@@ -637,6 +692,8 @@ static INFO: LazyLock<ModelInfo<Plant>> = LazyLock::new(|| {
     placed.extend(SocketParameters::declared());
     placed.extend(VariabilityParameters::declared());
     placed.extend(WalkerParameters::declared());
+    let first_gain = placed.len() as u32;
+    placed.extend(gain_parameters(first_gain));
     let variables = in_value_reference_order(placed);
     ModelInfo {
         model_identifier: "ProsthesisPlant",

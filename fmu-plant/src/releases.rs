@@ -35,4 +35,11 @@ pub const RELEASES: &[Released] = &[
         version: "0.5.0",
         guid: "{8ea1c871-fbc8-8fe9-bfb5-1b210ed0abd0}",
     },
+    // The neuromuscular subject's 28 gains as fixed parameters (`gain_<name>`, start: the
+    // committed amputee gains), appended after the 0.5.0 variables; a fall or a step off the
+    // belt ends the run (fmi2Discard with fmi2Terminated) instead of fmi2Error.
+    Released {
+        version: "0.6.0",
+        guid: "{dc711513-f4fb-8cd5-bc99-4f759aae113a}",
+    },
 ];

@@ -101,3 +101,21 @@ fn explore_amputee() {
         }
     }
 }
+
+/// The gains as FMI parameters: they start at the committed amputee gains, and a set one is the
+/// one the subject walks with.
+#[test]
+fn the_gain_parameters_start_at_the_committed_gains_and_reach_the_subject() {
+    use neuromuscular_subject::reflex::Gains;
+    let committed = neuromuscular_subject::gains::amputee().values();
+    let sim = Sim::new(&[("subject", 2.0)]);
+    for (name, value) in Gains::PARAMETER_NAMES.iter().zip(committed) {
+        assert_eq!(sim.get(name), value, "{name}");
+    }
+    let walker_gains = |sim: &Sim| sim.plant.amputee().unwrap().walker().subject.gains;
+    assert_eq!(walker_gains(&sim).values(), committed);
+    let doubled = 2.0 * committed[3];
+    let sim = Sim::new(&[("subject", 2.0), (Gains::PARAMETER_NAMES[3], doubled)]);
+    assert_eq!(walker_gains(&sim).values()[3], doubled);
+    assert_eq!(walker_gains(&sim).values()[4], committed[4]);
+}

@@ -69,6 +69,13 @@ macro_rules! gains {
             pub const PUBLISHED: Gains = Gains { $($name: $default,)* };
             /// The gains' names, in the order of [`Gains::values`].
             pub const NAMES: [&'static str; COUNT] = [$(stringify!($name),)*];
+            /// The gains as a model's parameters name them (`gain_<name>`), in the same order.
+            pub const PARAMETER_NAMES: [&'static str; COUNT] =
+                [$(concat!("gain_", stringify!($name)),)*];
+            /// Each gain's reader, in the order of [`Gains::NAMES`].
+            pub const GET: [fn(&Gains) -> f64; COUNT] = [$(|g: &Gains| g.$name,)*];
+            /// Each gain's writer, in the order of [`Gains::NAMES`].
+            pub const SET: [fn(&mut Gains, f64); COUNT] = [$(|g: &mut Gains, x: f64| g.$name = x,)*];
 
             /// The gains as a vector, in the order of [`Gains::NAMES`].
             pub fn values(&self) -> [f64; COUNT] {
