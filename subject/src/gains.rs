@@ -32,13 +32,31 @@ pub fn amputee() -> Gains {
     parse(AMPUTEE_JSON)
 }
 
+/// The amputee's gains re-optimised with the paper's controller in the loop, one file per tuned
+/// set (`gains/adapted/<set>.json`): from [`amputee`], same cost, the budget in each file.
+pub const ADAPTED_JSON: [(&str, &str); 4] = [
+    ("A", include_str!("../gains/adapted/A.json")),
+    ("B", include_str!("../gains/adapted/B.json")),
+    ("C", include_str!("../gains/adapted/C.json")),
+    ("D", include_str!("../gains/adapted/D.json")),
+];
+
+/// The amputee adapted to the paper's tuned set `set` (`A`..`D`), if there is such a set.
+pub fn adapted_to(set: &str) -> Option<Gains> {
+    ADAPTED_JSON
+        .iter()
+        .find(|(name, _)| *name == set)
+        .map(|(_, text)| parse(text))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn committed_gains_files_parse() {
-        for text in [ABLE_BODIED_JSON, AMPUTEE_JSON] {
+        let adapted = ADAPTED_JSON.map(|(_, text)| text);
+        for text in [ABLE_BODIED_JSON, AMPUTEE_JSON].into_iter().chain(adapted) {
             let f: Result<File, _> = serde_json::from_str(text);
             assert!(f.is_ok(), "{:?}", f.err());
         }

@@ -112,6 +112,10 @@ pub fn write_stride_figures(
     sets: &[String],
     params: &[String],
 ) -> Result<Option<Vec<PathBuf>>> {
+    if sets.is_empty() {
+        eprintln!("legsim demo: no stride animations: no run completed a stride");
+        return Ok(None);
+    }
     let plant = configured_plant(params)?;
     let chain = plant.physics().chain();
     let mut strides = Vec::with_capacity(sets.len());

@@ -33,6 +33,7 @@ pub mod plot;
 pub mod report;
 pub mod shipped;
 pub mod simulate;
+pub mod subject;
 pub mod summary;
 
 use std::collections::BTreeMap;
@@ -118,6 +119,7 @@ impl DemoOptions {
         if self.sets.is_empty() {
             bail!("--set names no parameter set");
         }
+        subject::subject_code(&self.params)?;
         for (option, value) in [
             ("--strides", self.strides),
             ("--average-last", self.average_last),
@@ -142,14 +144,10 @@ pub fn paths(options: &DemoOptions) -> legsim_cosim::output::Paths {
     let out = &options.out;
     let mut paths = legsim_cosim::output::Paths::new();
     paths.output_dir("--out", out);
-    let variants = beyond::variants_of(&options.sets).filter(|_| !options.paper_only);
-    let runs = options
-        .sets
-        .iter()
-        .map(String::as_str)
-        .chain(variants.map(|v| v.name));
-    for name in runs {
-        let results = results_path(out, name);
+    // A bad --param plant.subject is reported by `validate`; here it counts as the default.
+    let runs = simulate::runs(options).unwrap_or_default();
+    for run in &runs {
+        let results = results_path(out, &run.name);
         if options.simulated() {
             paths.output_read_back("a results file in --out,", results);
         } else {
@@ -160,9 +158,16 @@ pub fn paths(options: &DemoOptions) -> legsim_cosim::output::Paths {
         "summary.json".to_string(),
         "gait_cycle.csv".into(),
         "gait_cycle.png".into(),
+        "gait_cycle_adapted.png".into(),
         "stride_phases.png".into(),
     ];
     files.extend(options.sets.iter().map(|s| format!("stride_{s}.gif")));
+    files.extend(
+        options
+            .sets
+            .iter()
+            .map(|s| format!("stride_{s}_adapted.gif")),
+    );
     if let Results::Simulate { ssp } = &options.results {
         paths.output("the packed system in --out,", ssp);
     }
@@ -218,10 +223,18 @@ pub struct Analysis {
     pub summaries: Summaries,
     /// Per variant run (beyond the paper), same fields.
     pub variants: Summaries,
-    /// The paper's findings, then the lines beyond it.
+    /// Per paper set, the subject adapted to it ([`subject`]; keyed by the set).
+    pub adapted: Summaries,
+    /// The paper's findings at first exposure, then the lines beyond it.
     pub findings: Vec<Finding>,
-    /// The gait cycle of each paper set.
+    /// The paper's findings with the adapted subject.
+    pub findings_adapted: Vec<Finding>,
+    /// How each run walked: strides, its end, its drift on the belt, its synchronisation.
+    pub walks: BTreeMap<String, subject::Walk>,
+    /// The gait cycle of each paper set (first exposure).
     pub cycles: BTreeMap<String, GaitCycle>,
+    /// The gait cycle of each paper set with the adapted subject.
+    pub adapted_cycles: BTreeMap<String, GaitCycle>,
     /// The normative speed group the report compares with.
     pub group: legsim_gait::normative::SpeedGroup,
 }
@@ -230,10 +243,11 @@ pub struct Analysis {
 /// Writes the results CSVs only.
 pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
     prepare(options)?;
-    if let Results::Simulate { ssp } = &options.results {
-        simulate::run_sets(ssp, options)?;
-    }
-    let runs = analyse_runs(options)?;
+    let records = match &options.results {
+        Results::Simulate { ssp } => simulate::run_sets(ssp, options)?,
+        Results::Existing => BTreeMap::new(),
+    };
+    let runs = analyse_runs(options, &records)?;
     let summarise = |cycles: &BTreeMap<String, GaitCycle>| -> Summaries {
         cycles
             .iter()
@@ -246,6 +260,16 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
     };
     let summaries = summarise(&runs.cycles);
     let variants = summarise(&runs.variant_cycles);
+    let adapted: Summaries = runs
+        .adapted_cycles
+        .iter()
+        .map(|(set, cycle)| {
+            let mut summary = summary::summarise(set, cycle);
+            summary.plant_report = runs.reports.get(&subject::adapted_name(set)).copied();
+            (set.clone(), summary)
+        })
+        .collect();
+    let findings_adapted = findings::evaluate(&adapted);
     let mut findings = findings::evaluate(&summaries);
     if !options.paper_only {
         findings.push(beyond::smooth_transitions(
@@ -259,8 +283,12 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
     Ok(Analysis {
         summaries,
         variants,
+        adapted,
         findings,
+        findings_adapted,
+        walks: runs.walks,
         cycles: runs.cycles,
+        adapted_cycles: runs.adapted_cycles,
         group: report::normative_group(&options.params),
     })
 }
@@ -268,18 +296,49 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
 impl Analysis {
     /// The console text: the headline numbers per set, the report on the plant, the findings.
     pub fn tables(&self) -> String {
+        let adapted_names: BTreeMap<&String, String> = self
+            .adapted
+            .keys()
+            .map(|set| (set, subject::adapted_name(set)))
+            .collect();
         let report_rows: Vec<_> = self
             .summaries
             .iter()
             .chain(&self.variants)
-            .filter_map(|(name, s)| Some((name.as_str(), s.plant_report.as_ref()?)))
+            .map(|(name, s)| (name.as_str(), s))
+            .chain(
+                self.adapted
+                    .iter()
+                    .map(|(set, s)| (adapted_names[set].as_str(), s)),
+            )
+            .filter_map(|(name, s)| Some((name, s.plant_report.as_ref()?)))
             .collect();
-        format!(
-            "{}\n{}\n{}",
+        let mut text = format!(
+            "{}\nfirst exposure (the subject's gains found with the ideal ankle):\n{}",
+            subject::walk_table(&self.walks),
             summary_table(&self.summaries),
+        );
+        if !self.adapted.is_empty() || self.walks.keys().any(|n| n.ends_with("_adapted")) {
+            let _ = write!(
+                text,
+                "\nadapted (the subject's gains re-optimised with the set in the loop):\n{}",
+                summary_table(&self.adapted)
+            );
+        }
+        let _ = write!(
+            text,
+            "\n{}\nfindings at first exposure:\n{}",
             report::table(report_rows, self.group),
             findings::table(&self.findings)
-        )
+        );
+        if self.walks.keys().any(|n| n.ends_with("_adapted")) {
+            let _ = write!(
+                text,
+                "\nfindings with the adapted subject:\n{}",
+                findings::table(&self.findings_adapted)
+            );
+        }
+        text
     }
 
     /// Writes `summary.json`, `gait_cycle.csv`, `gait_cycle.png`, the OpenSim files and the
@@ -301,13 +360,36 @@ impl Analysis {
             .map(|(set, cycle)| plot::Series { set, cycle })
             .collect();
         plot::gait_cycle_png(&written.gait_cycle_png, &series)?;
+        if !self.adapted_cycles.is_empty() {
+            let series: Vec<plot::Series> = self
+                .adapted_cycles
+                .iter()
+                .map(|(set, cycle)| plot::Series { set, cycle })
+                .collect();
+            plot::gait_cycle_png(&options.out.join("gait_cycle_adapted.png"), &series)?;
+        }
         let opensim = export_opensim(options, self.cycles.keys())?;
-        let stride_figures = animate::write_stride_figures(out, &options.sets, &options.params)?;
+        let stride_figures = animate::write_stride_figures(out, &self.animated(), &options.params)?;
         Ok(Written {
             opensim,
             stride_figures,
             ..written
         })
+    }
+}
+
+impl Analysis {
+    /// The runs the stride animations show: each set at first exposure, then adapted, that
+    /// completed a stride.
+    fn animated(&self) -> Vec<String> {
+        let mut names: Vec<&String> = self.summaries.keys().collect();
+        let adapted: Vec<String> = self
+            .adapted
+            .keys()
+            .map(|s| subject::adapted_name(s))
+            .collect();
+        names.extend(&adapted);
+        names.into_iter().cloned().collect()
     }
 }
 
@@ -385,27 +467,44 @@ fn export_opensim<'a>(
 struct Runs {
     cycles: BTreeMap<String, GaitCycle>,
     variant_cycles: BTreeMap<String, GaitCycle>,
+    adapted_cycles: BTreeMap<String, GaitCycle>,
+    walks: BTreeMap<String, subject::Walk>,
     phase_rms: BTreeMap<String, f64>,
     reports: BTreeMap<String, legsim_gait::report::PlantReport>,
 }
 
-/// The sets, then the variants ([`beyond`]) whose results exist (they are optional with
-/// [`Results::Existing`]).
-fn analyse_runs(options: &DemoOptions) -> Result<Runs> {
-    let variants = beyond::variants_of(&options.sets)
-        .filter(|_| !options.paper_only)
-        .map(|v| v.name.to_string())
-        .filter(|name| options.simulated() || results_path(&options.out, name).is_file());
+/// The sets, the adapted sets, then the variants ([`beyond`]); with [`Results::Existing`] the
+/// adapted and variant runs whose results exist. A run without a complete stride (the subject
+/// fell first) is reported by its walk alone.
+fn analyse_runs(
+    options: &DemoOptions,
+    records: &BTreeMap<String, simulate::RunRecord>,
+) -> Result<Runs> {
     let mut runs = Runs {
         cycles: BTreeMap::new(),
         variant_cycles: BTreeMap::new(),
+        adapted_cycles: BTreeMap::new(),
+        walks: BTreeMap::new(),
         phase_rms: BTreeMap::new(),
         reports: BTreeMap::new(),
     };
     let group = report::normative_group(&options.params);
-    for name in options.sets.iter().cloned().chain(variants) {
+    for run in simulate::runs(options)? {
+        let name = run.name.clone();
         let path = results_path(&options.out, &name);
+        let paper_set = run.extra.is_empty();
+        if !paper_set && !options.simulated() && !path.is_file() {
+            continue;
+        }
         let table = Table::read_csv(&path)?;
+        let phase_rms = beyond::phase_rms(&table, options.average_last);
+        let walk = subject::Walk::of(&table, records.get(&name), phase_rms)?;
+        let strides = walk.strides_complete;
+        runs.walks.insert(name.clone(), walk);
+        if strides == 0 {
+            eprintln!("legsim demo: {name}: no complete stride: reported by its walk alone");
+            continue;
+        }
         let cycle = legsim_gait::analyse(&table, options.average_last)
             .with_context(|| format!("gait-cycle analysis of {}", path.display()))?;
         if cycle.strides_used < options.average_last {
@@ -417,15 +516,14 @@ fn analyse_runs(options: &DemoOptions) -> Result<Runs> {
         let plant_report = report::report(&table, options.average_last, group)
             .with_context(|| format!("plant report of {}", path.display()))?;
         runs.reports.insert(name.clone(), plant_report);
-        if let Some(rms) = beyond::phase_rms(&table, options.average_last) {
+        if let Some(rms) = phase_rms {
             runs.phase_rms.insert(name.clone(), rms);
         }
-        let into = if options.sets.contains(&name) {
-            &mut runs.cycles
-        } else {
-            &mut runs.variant_cycles
+        match run.exposure {
+            subject::Exposure::Adapted => runs.adapted_cycles.insert(run.set, cycle),
+            _ if paper_set => runs.cycles.insert(name, cycle),
+            _ => runs.variant_cycles.insert(name, cycle),
         };
-        into.insert(name, cycle);
     }
     Ok(runs)
 }
@@ -436,7 +534,13 @@ struct SummaryFile<'a> {
     sets: &'a Summaries,
     /// The runs with a feature beyond the paper ([`beyond`]), same fields as `sets`.
     variants: &'a Summaries,
+    /// Per set, the subject adapted to it, same fields as `sets`.
+    adapted: &'a Summaries,
     findings: &'a [Finding],
+    /// The paper's findings with the adapted subject.
+    findings_adapted: &'a [Finding],
+    /// How each run walked and how its phase was synchronised ([`subject::Walk`]).
+    walks: &'a BTreeMap<String, subject::Walk>,
 }
 
 #[derive(Serialize)]
@@ -447,7 +551,11 @@ struct Metadata {
     strides_simulated: Option<usize>,
     average_last: usize,
     belt_speed_m_per_s: f64,
+    /// The paper's stride period (s); each run's own is in `walks` (the neuromuscular subject's
+    /// is synchronised with its stride, `subject`).
     stride_period_s: f64,
+    /// How the stride period of a run with the neuromuscular subject was found.
+    synchronisation: &'static str,
     step_s: f64,
     conventions: &'static str,
     windows: &'static str,
@@ -475,6 +583,7 @@ fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analysis) -> Res
             average_last: options.average_last,
             belt_speed_m_per_s: BELT_SPEED,
             stride_period_s: STRIDE_PERIOD,
+            synchronisation: subject::SYNCHRONISATION,
             step_s: STEP,
             conventions: "SI units; angle + = dorsiflexion (rad); torque + = plantarflexor \
                           moment (N.m, plant.applied_torque); power + = generation (W); \
@@ -492,7 +601,10 @@ fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analysis) -> Res
         },
         sets: &analysis.summaries,
         variants: &analysis.variants,
+        adapted: &analysis.adapted,
         findings: &analysis.findings,
+        findings_adapted: &analysis.findings_adapted,
+        walks: &analysis.walks,
     };
     let text = serde_json::to_string_pretty(&file)?;
     legsim_cosim::output::write_atomic(path, (text + "\n").as_bytes())
@@ -506,6 +618,12 @@ fn summary_table(sets: &Summaries) -> String {
         "set  strides  stance DF (deg @%)  push-off PF (deg @%)  swing DF (deg)  peak torque (N.m @%)  \
          jump 13/40 %  push-off power (W)  angle SD (deg)"
     );
+    if sets.is_empty() {
+        let _ = writeln!(
+            out,
+            "(no set completed a stride: the walks above say how each ended)"
+        );
+    }
     for s in sets.values() {
         let (k, t, p) = (&s.kinematics, &s.kinetics, &s.power);
         let _ = writeln!(
@@ -565,6 +683,40 @@ mod tests {
     use super::test_support::{synthetic_table, write_csv};
     use super::*;
     use legsim_gait::{POINTS, Stride, complete_strides, heel_strikes, interpolate, resample};
+
+    #[test]
+    fn a_run_that_fell_before_a_stride_is_reported_by_its_walk() {
+        let dir = tempfile::tempdir().unwrap();
+        write_csv(&synthetic_table(6, 0.0), &results_path(dir.path(), "A"));
+        // B: the first half stride only, as when the plant ended the run early.
+        let full = synthetic_table(6, 0.0);
+        let cut: Vec<(String, Vec<f64>)> = full
+            .names()
+            .iter()
+            .map(|n| {
+                (
+                    n.clone(),
+                    legsim_gait::Columns::column(&full, n).unwrap()[..400].to_vec(),
+                )
+            })
+            .collect();
+        write_csv(
+            &Table::from_columns(cut).unwrap(),
+            &results_path(dir.path(), "B"),
+        );
+        let options = DemoOptions {
+            sets: vec!["A".into(), "B".into()],
+            results: Results::Existing,
+            paper_only: true,
+            ..DemoOptions::paper(dir.path().to_owned())
+        };
+        let analysis = analyse(&options).unwrap();
+        assert!(analysis.summaries.contains_key("A") && !analysis.summaries.contains_key("B"));
+        assert_eq!(analysis.walks["B"].strides_complete, 0);
+        assert_eq!(analysis.walks["A"].strides_complete, 6);
+        assert!(analysis.tables().contains("B "));
+        analysis.write(&options).unwrap();
+    }
 
     #[test]
     fn analyses_existing_csvs_end_to_end() {

@@ -4,65 +4,149 @@
 //! The package must hold the `<set>_tuned` parameter sets; `legsim demo` packs them from the
 //! paper's tables (the controller crate's `paper_sets`), exactly as `legsim fmu` does.
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use legsim_cosim::{Coupling, RunOptions};
+use serde::Serialize;
 
 use super::beyond::variants_of;
+use super::subject::{self, Exposure};
 use super::{BELT_SPEED, BODY_HEIGHT, BODY_MASS, DemoOptions, STEP, STRIDE_PERIOD, results_path};
 
-/// Extra simulated time past the last stride, so that its closing heel strike (the wrap of
-/// `plant.gait_phase` that completes the stride) is recorded even with rounding of the phase.
-const CLOSING_MARGIN: f64 = 0.05 * STRIDE_PERIOD;
+/// Extra simulated time past the last stride, in strides, so that its closing heel strike (the
+/// wrap of `plant.gait_phase` that completes the stride) is recorded even with rounding of the
+/// phase.
+const CLOSING_MARGIN: f64 = 0.05;
 
-/// Runs every set of `options` (then its variants, unless `paper_only`) from the package
-/// `ssp` into `options.out`.
-pub fn run_sets(ssp: &Path, options: &DemoOptions) -> Result<()> {
-    // The runs are independent co-simulations (each its own FMU instances), run on a thread
-    // each; the first failing run in the order given is reported.
-    let mut runs: Vec<(&str, &str, Option<&str>)> = options
+/// One run of the demo: a tuned set, at first exposure or adapted, or a variant of a set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// Results file `results_<name>.csv`, key in `summary.json`.
+    pub name: String,
+    /// The tuned set.
+    pub set: String,
+    /// How the subject meets the set.
+    pub exposure: Exposure,
+    /// `INSTANCE.NAME=VALUE` beyond the protocol: a variant's parameter, the adapted gains.
+    pub extra: Vec<String>,
+}
+
+/// The runs of `options`: each set at first exposure, then (with the neuromuscular subject)
+/// each set adapted, then the variants at first exposure (unless `paper_only`).
+pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
+    let neuromuscular = subject::subject_code(&options.params)? == subject::NEUROMUSCULAR;
+    let mut runs: Vec<Run> = options
         .sets
         .iter()
-        .map(|s| (s.as_str(), s.as_str(), None))
+        .map(|s| Run {
+            name: s.clone(),
+            set: s.clone(),
+            exposure: Exposure::FirstExposure,
+            extra: vec![],
+        })
         .collect();
-    if !options.paper_only {
-        runs.extend(variants_of(&options.sets).map(|v| (v.name, v.set, Some(v.param))));
+    if neuromuscular {
+        for set in &options.sets {
+            let Some(extra) = subject::adapted_params(set) else {
+                bail!("no adapted gains for set {set}");
+            };
+            runs.push(Run {
+                name: subject::adapted_name(set),
+                set: set.clone(),
+                exposure: Exposure::Adapted,
+                extra,
+            });
+        }
     }
+    if !options.paper_only {
+        runs.extend(variants_of(&options.sets).map(|v| Run {
+            name: v.name.to_owned(),
+            set: v.set.to_owned(),
+            exposure: Exposure::FirstExposure,
+            extra: vec![v.param.to_owned()],
+        }));
+    }
+    Ok(runs)
+}
+
+/// How a run's controller phase was synchronised with the subject, and how the run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunRecord {
+    /// How the subject meets the set.
+    pub exposure: Exposure,
+    /// The plant's subject code.
+    pub subject: i64,
+    /// The warm-up's measured stride (s; the neuromuscular subject only): `None` when the
+    /// warm-up completed no stride past its settling strides.
+    pub warm_up_stride_s: Option<f64>,
+    /// The stride period of the run's controller and the plant's first estimate (s).
+    pub stride_period_s: f64,
+    /// Simulated time the run was planned for (s).
+    pub planned_s: f64,
+    /// When the plant ended the run (the subject fell or stepped off the belt), if it did (s).
+    pub ended_at_s: Option<f64>,
+}
+
+/// Runs every run of `options` from the package `ssp` into `options.out`; each run's record.
+pub fn run_sets(ssp: &Path, options: &DemoOptions) -> Result<BTreeMap<String, RunRecord>> {
+    let runs = runs(options)?;
+    let package = legsim_cosim::Package::open(ssp)?;
+    // The runs are independent co-simulations (each its own FMU instances), run on a thread
+    // each; the first failing run in the order given is reported.
     std::thread::scope(|scope| {
-        let runs: Vec<_> = runs
+        let handles: Vec<_> = runs
             .iter()
-            .map(|&(name, set, param)| {
-                scope.spawn(move || simulate_set(ssp, name, set, param, options))
-            })
+            .map(|run| scope.spawn(|| simulate(&package, run, options)))
             .collect();
-        runs.into_iter()
-            .map(|run| {
-                run.join()
-                    .unwrap_or_else(|_| bail!("a simulation thread panicked"))
+        handles
+            .into_iter()
+            .zip(&runs)
+            .map(|(handle, run)| {
+                let record = handle
+                    .join()
+                    .unwrap_or_else(|_| bail!("a simulation thread panicked"))?;
+                Ok((run.name.clone(), record))
             })
-            .collect::<Result<Vec<()>>>()
-    })?;
-    Ok(())
+            .collect()
+    })
 }
 
 /// The protocol is passed explicitly so that the demo is the paper's experiment whatever the
-/// SSD's own defaults are; `extra` is a variant's `INSTANCE.NAME=VALUE` ([`crate::beyond`]).
-fn run_options(set: &str, strides: usize, extra: Option<&str>, user: &[String]) -> RunOptions {
-    let mut params = vec![
-        format!("controller.stride_period={STRIDE_PERIOD}"),
-        format!("plant.stride_period={STRIDE_PERIOD}"),
+/// SSD's own defaults are; `extra` are a run's own overrides, `user` the demo's `--param`.
+fn run_options(
+    set: &str,
+    strides: usize,
+    stride_period: f64,
+    extra: &[String],
+    user: &[String],
+) -> RunOptions {
+    // The neuromuscular subject at the substep its gains were found with; a user's
+    // `plant.subject` (after these) selects the others at the plant's own.
+    let neuromuscular = subject::subject_code(user).ok() == Some(subject::NEUROMUSCULAR);
+    let mut params = if neuromuscular {
+        vec![
+            format!("plant.subject={}", subject::NEUROMUSCULAR),
+            format!("plant.max_substep={}", subject::SUBSTEP),
+        ]
+    } else {
+        vec![]
+    };
+    params.extend([
+        format!("controller.stride_period={stride_period}"),
+        format!("plant.stride_period={stride_period}"),
         format!("plant.belt_speed={BELT_SPEED}"),
         format!("plant.body_mass={BODY_MASS}"),
         format!("plant.body_height={BODY_HEIGHT}"),
         // Stride-to-stride variability (seeded: the same run every time), so that the mean +-
         // SD bands over the analysed strides mean what the paper's do.
         "plant.variability=1".to_owned(),
-    ];
-    params.extend(extra.map(str::to_owned));
+    ]);
+    params.extend(extra.iter().cloned());
     params.extend(user.iter().cloned());
     RunOptions {
-        stop_time: Some(strides as f64 * STRIDE_PERIOD + CLOSING_MARGIN),
+        stop_time: Some((strides as f64 + CLOSING_MARGIN) * stride_period),
         step: Some(STEP),
         params,
         parameter_set: Some(parameter_set_name(set)),
@@ -80,31 +164,88 @@ pub fn parameter_set_name(set: &str) -> String {
     format!("{set}_tuned")
 }
 
-/// One run `name` of the tuned set `set` (plus a variant's parameter) into its results CSV.
-fn simulate_set(
-    ssp: &Path,
-    name: &str,
-    set: &str,
-    extra: Option<&str>,
+/// The synchronising warm-up ([`subject`]) in memory: the run's stride period.
+fn warm_up(
+    package: &legsim_cosim::Package,
+    run: &Run,
     options: &DemoOptions,
-) -> Result<()> {
+) -> Result<Option<f64>> {
+    let warm = run_options(
+        &run.set,
+        subject::WARM_UP_STRIDES,
+        subject::OWN_STRIDE,
+        &run.extra,
+        &options.params,
+    );
+    let mut csv = Vec::new();
+    let walked = legsim_cosim::run(package, &warm, &mut csv)
+        .with_context(|| format!("warm-up walk of {}", run.name))?;
+    // A warm-up the subject did not finish says nothing about its stride.
+    if walked.ended.is_some() {
+        return Ok(None);
+    }
+    subject::warm_up_stride(&legsim_gait::Table::from_csv(csv.as_slice())?)
+}
+
+/// One run into its results CSV: the warm-up, then the recorded walk.
+fn simulate(
+    package: &legsim_cosim::Package,
+    run: &Run,
+    options: &DemoOptions,
+) -> Result<RunRecord> {
     let (strides, out) = (options.strides, &options.out);
+    let name = &run.name;
+    let code = subject::subject_code(&options.params)?;
+    let (warm_up_stride, stride_period) = if code == subject::NEUROMUSCULAR {
+        let measured = warm_up(package, run, options)?;
+        (measured, measured.unwrap_or(subject::OWN_STRIDE))
+    } else {
+        (None, STRIDE_PERIOD)
+    };
     let csv = results_path(out, name);
-    let with = extra.map_or_else(String::new, |p| format!(" with {p}"));
+    let with = if run.extra.is_empty() {
+        String::new()
+    } else if run.exposure == Exposure::Adapted {
+        " adapted".to_owned()
+    } else {
+        format!(" with {}", run.extra.join(" "))
+    };
     eprintln!(
-        "legsim demo: {name}: set {set}{with}, {strides} strides -> {}",
+        "legsim demo: {name}: set {}{with}, {strides} strides of {stride_period:.3} s -> {}",
+        run.set,
         csv.display()
     );
-    let run = run_options(set, strides, extra, &options.params);
+    let options_of_run = run_options(
+        &run.set,
+        strides,
+        stride_period,
+        &run.extra,
+        &options.params,
+    );
     // Through a temporary file: a failed run leaves an earlier results CSV as it was (the
     // error says where the rows so far are).
-    let summary = legsim_cosim::run_to_file(ssp, &run, &csv)
+    let summary = legsim_cosim::run_to_output(package, &options_of_run, &csv)
         .with_context(|| format!("co-simulation of {name}"))?;
-    eprintln!(
-        "legsim demo: {name}: {} rows, t = {} .. {} s",
-        summary.rows, summary.start_time, summary.stop_time
-    );
-    Ok(())
+    let ended = summary.ended.as_ref().map(|e| e.time);
+    match ended {
+        Some(t) => eprintln!(
+            "legsim demo: {name}: {} rows; the plant ended the run at t = {t} s (the subject \
+             fell or stepped off the belt)",
+            summary.rows
+        ),
+        None => eprintln!(
+            "legsim demo: {name}: {} rows, t = {} .. {} s",
+            summary.rows, summary.start_time, summary.stop_time
+        ),
+    }
+    Ok(RunRecord {
+        exposure: run.exposure,
+        subject: code,
+        warm_up_stride_s: warm_up_stride,
+        stride_period_s: stride_period,
+        planned_s: options_of_run.stop_time.unwrap_or_default(),
+        ended_at_s: ended,
+    })
 }
 
 #[cfg(test)]
@@ -114,7 +255,8 @@ mod tests {
     #[test]
     fn options_follow_the_paper_protocol() {
         let user = vec!["plant.residual_limb=0".to_owned()];
-        let options = run_options("B", 20, Some("controller.eq_blend=0.04"), &user);
+        let extra = vec!["controller.eq_blend=0.04".to_owned()];
+        let options = run_options("B", 20, STRIDE_PERIOD, &extra, &user);
         assert_eq!(options.params.last(), Some(&user[0]));
         assert_eq!(options.parameter_set.as_deref(), Some("B_tuned"));
         let stop = options.stop_time.unwrap();
@@ -133,5 +275,51 @@ mod tests {
                 .params
                 .contains(&"controller.eq_blend=0.04".to_string())
         );
+    }
+
+    #[test]
+    fn the_neuromuscular_subject_runs_at_its_substep_and_the_others_at_the_plants() {
+        let has = |o: &RunOptions, p: &str| o.params.iter().any(|x| x == p);
+        let nm = run_options("A", 20, 1.6, &[], &[]);
+        assert!(has(&nm, "plant.subject=2") && has(&nm, "plant.max_substep=0.00025"));
+        assert!(has(&nm, "controller.stride_period=1.6") && has(&nm, "plant.stride_period=1.6"));
+        let prescribed = run_options("A", 20, 1.3, &[], &["plant.subject=0".to_owned()]);
+        assert!(
+            !prescribed
+                .params
+                .iter()
+                .any(|p| p.starts_with("plant.max_substep"))
+        );
+        assert!(!has(&prescribed, "plant.subject=2"));
+    }
+
+    #[test]
+    fn adapted_runs_come_with_the_neuromuscular_subject_only() {
+        let mut options = DemoOptions::paper("out".into());
+        options.paper_only = true;
+        let names = |o: &DemoOptions| -> Vec<String> {
+            runs(o).unwrap().into_iter().map(|r| r.name).collect()
+        };
+        assert_eq!(
+            names(&options),
+            [
+                "A",
+                "B",
+                "C",
+                "D",
+                "A_adapted",
+                "B_adapted",
+                "C_adapted",
+                "D_adapted"
+            ]
+        );
+        let adapted = &runs(&options).unwrap()[4];
+        assert_eq!(
+            (adapted.set.as_str(), adapted.exposure),
+            ("A", Exposure::Adapted)
+        );
+        assert_eq!(adapted.extra.len(), neuromuscular_subject::reflex::COUNT);
+        options.params = vec!["plant.subject=0".into()];
+        assert_eq!(names(&options), ["A", "B", "C", "D"]);
     }
 }

@@ -60,6 +60,11 @@ pub struct Common {
     /// The body's largest substep, s (1 ms must be a whole number of them).
     #[arg(long, default_value_t = 2.5e-4)]
     pub substep: f64,
+    /// With --controller-set: synchronise the controller's phase with the subject as `legsim
+    /// demo` does (a warm-up of 6 strides at --stride-period; the walk then at the mean of its
+    /// strides after the first 2).
+    #[arg(long, requires = "controller_set")]
+    pub synchronise: bool,
 }
 
 #[derive(clap::Args, Debug)]
@@ -122,6 +127,7 @@ fn settings(c: &Common, seed: u64) -> Settings {
         s.walk.walker = legsim_subject::walk::Walker::Paper(set);
     }
     s.walk.stride_period = c.stride_period;
+    s.walk.synchronise = c.synchronise;
     s.walk.substep = c.substep;
     s
 }
@@ -187,7 +193,12 @@ fn run_walk(a: WalkArgs) -> Result<()> {
     let trace = walk(&gains, &s.walk);
     let eval = evaluate(&trace, s.warm_up)?;
     let terms = score(&gains, &s);
-    let out = serde_json::json!({ "walk": s.walk, "evaluation": eval, "cost": terms });
+    let out = serde_json::json!({
+        "walk": s.walk,
+        "stride_period_walked": trace.stride_period,
+        "evaluation": eval,
+        "cost": terms,
+    });
     println!("{}", serde_json::to_string_pretty(&out)?);
     Ok(())
 }

@@ -995,7 +995,16 @@ fn legsim_with_file_limit(kib: u64, args: &[&str]) -> Output {
 fn a_demo_that_fails_while_writing_leaves_its_earlier_outputs_whole() {
     let dir = tempfile::tempdir().unwrap();
     let out = p(dir.path());
-    let common = ["--set", "A", "--paper-only", "--average-last", "2"];
+    // The prescribed subject walks every stride: each output has content to cut short.
+    let common = [
+        "--set",
+        "A",
+        "--paper-only",
+        "--average-last",
+        "2",
+        "--param",
+        "plant.subject=0",
+    ];
     let mut first = vec!["demo", "--out", out, "--no-build", "--strides", "4"];
     first.extend(common);
     let o = legsim_within(&first, Duration::from_secs(120));

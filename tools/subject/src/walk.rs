@@ -79,6 +79,32 @@ pub struct WalkOptions {
     /// knee's and the ideal ankle's phase runs at it until the first stride is measured.
     #[serde(default = "default_stride_period")]
     pub stride_period: f64,
+    /// With the paper's controller: synchronise its phase with the subject's stride as the demo
+    /// does ([`synchronised_stride`]): a warm-up walk at `stride_period`, then the walk at the
+    /// warm-up's stride (at `stride_period` if the subject fell in the warm-up).
+    #[serde(default)]
+    pub synchronise: bool,
+}
+
+/// Strides of the synchronising warm-up walk.
+pub const WARM_UP_STRIDES: usize = 6;
+
+/// Complete strides of the warm-up left out of its mean stride: the start's transient.
+pub const SETTLING_STRIDES: usize = 2;
+
+/// The controller's and the plant's `stride_period` for a synchronised walk: the mean duration
+/// of the warm-up's prosthetic strides after the first [`SETTLING_STRIDES`] (heel strike to
+/// heel strike: the plant's `gait_phase` wraps at `time`), `None` if it has none.
+pub fn synchronised_stride(time: &[f64], phase: &[f64]) -> Option<f64> {
+    let strikes: Vec<f64> = phase
+        .windows(2)
+        .zip(&time[1..])
+        .filter(|(w, _)| w[1] < w[0] - 0.5)
+        .map(|(_, &t)| t)
+        .collect();
+    let durations: Vec<f64> = strikes.windows(2).map(|w| w[1] - w[0]).collect();
+    let used = durations.get(SETTLING_STRIDES..)?;
+    (!used.is_empty()).then(|| used.iter().sum::<f64>() / used.len() as f64)
 }
 
 fn default_stride_period() -> f64 {
@@ -96,6 +122,7 @@ impl WalkOptions {
             duration,
             substep: 2.5e-4,
             stride_period: default_stride_period(),
+            synchronise: false,
         }
     }
 }
@@ -130,6 +157,10 @@ pub struct Trace {
     pub fell_at: Option<f64>,
     /// Body weight (N).
     pub weight: f64,
+    /// The plant's gait phase (the amputee; empty for the able-bodied walker).
+    pub phase: Vec<f64>,
+    /// The stride period of the walk's controller and plant (s; the amputee).
+    pub stride_period: f64,
 }
 
 /// Walks `gains` under `options`.
@@ -137,6 +168,28 @@ pub fn walk(gains: &Gains, options: &WalkOptions) -> Trace {
     match options.walker {
         Walker::AbleBodied => walk_able_bodied(gains, options),
         Walker::Amputee => walk_amputee(gains, options, None),
+        Walker::Paper(set) if options.synchronise => {
+            let warm_up = WalkOptions {
+                duration: WARM_UP_STRIDES as f64 * options.stride_period,
+                ..*options
+            };
+            let t = walk_amputee(gains, &warm_up, Some(set));
+            // A warm-up the subject did not finish says nothing about its stride.
+            let stride_period = t
+                .fell_at
+                .is_none()
+                .then(|| synchronised_stride(&t.time, &t.phase))
+                .flatten()
+                .unwrap_or(options.stride_period);
+            walk_amputee(
+                gains,
+                &WalkOptions {
+                    stride_period,
+                    ..*options
+                },
+                Some(set),
+            )
+        }
         Walker::Paper(set) => walk_amputee(gains, options, Some(set)),
     }
 }
@@ -194,6 +247,7 @@ fn walk_amputee(gains: &Gains, options: &WalkOptions, paper: Option<PaperSet>) -
     let vr = |name: &str| info.value_reference(name).expect("a plant variable") as usize;
     let mut t = Trace {
         weight: options.body_mass * neuromuscular_subject::body::GRAVITY,
+        stride_period: options.stride_period,
         ..Trace::default()
     };
     let Ok(mut plant) = legsim_model::rules::model_with_start_values::<Plant>(None) else {
@@ -207,6 +261,8 @@ fn walk_amputee(gains: &Gains, options: &WalkOptions, paper: Option<PaperSet>) -
         ("belt_speed", options.belt_speed),
         ("max_substep", options.substep),
         ("stride_period", options.stride_period),
+        // The heel load cell's noise, as in the demo (the controller's heel strike sees it).
+        ("variability", 1.0),
     ] {
         if info.variables[vr(name)].write(&mut plant, value).is_err() {
             t.fell_at = Some(0.0);
@@ -297,6 +353,7 @@ fn walk_amputee(gains: &Gains, options: &WalkOptions, paper: Option<PaperSet>) -
         t.position.push(x);
         t.speed.push(get(&plant, "walking_speed"));
         t.pitch.push(get(&plant, "trunk_pitch") * deg);
+        t.phase.push(get(&plant, "gait_phase"));
         if x.abs() > OFF_THE_BELT {
             t.fell_at = Some((k + 1) as f64 * SAMPLE);
             break;
