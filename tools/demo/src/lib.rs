@@ -177,8 +177,10 @@ pub fn paths(options: &DemoOptions) -> legsim_cosim::output::Paths {
     let opensim = out.join("opensim");
     paths.output_dir("the OpenSim directory in --out,", &opensim);
     for set in &options.sets {
-        for (what, file) in opensim::Written::in_dir(&opensim, set).files() {
-            paths.output(format!("{what} in --out"), file);
+        for name in [set.clone(), subject::adapted_name(set)] {
+            for (what, file) in opensim::Written::in_dir(&opensim, &name).files() {
+                paths.output(format!("{what} in --out"), file);
+            }
         }
     }
     paths
@@ -313,12 +315,18 @@ impl Analysis {
             )
             .filter_map(|(name, s)| Some((name, s.plant_report.as_ref()?)))
             .collect();
+        let neuromuscular = self.walks.keys().any(|n| n.ends_with("_adapted"));
+        let heading = if neuromuscular {
+            "first exposure (the subject's gains found with the ideal ankle):\n"
+        } else {
+            ""
+        };
         let mut text = format!(
-            "{}\nfirst exposure (the subject's gains found with the ideal ankle):\n{}",
+            "{}\n{heading}{}",
             subject::walk_table(&self.walks),
             summary_table(&self.summaries),
         );
-        if !self.adapted.is_empty() || self.walks.keys().any(|n| n.ends_with("_adapted")) {
+        if neuromuscular {
             let _ = write!(
                 text,
                 "\nadapted (the subject's gains re-optimised with the set in the loop):\n{}",
@@ -327,11 +335,16 @@ impl Analysis {
         }
         let _ = write!(
             text,
-            "\n{}\nfindings at first exposure:\n{}",
+            "\n{}\n{}{}",
             report::table(report_rows, self.group),
+            if neuromuscular {
+                "findings at first exposure:\n"
+            } else {
+                ""
+            },
             findings::table(&self.findings)
         );
-        if self.walks.keys().any(|n| n.ends_with("_adapted")) {
+        if neuromuscular {
             let _ = write!(
                 text,
                 "\nfindings with the adapted subject:\n{}",
@@ -368,7 +381,7 @@ impl Analysis {
                 .collect();
             plot::gait_cycle_png(&options.out.join("gait_cycle_adapted.png"), &series)?;
         }
-        let opensim = export_opensim(options, self.cycles.keys())?;
+        let opensim = export_opensim(options, self.animated().iter())?;
         let stride_figures = animate::write_stride_figures(out, &self.animated(), &options.params)?;
         Ok(Written {
             opensim,
@@ -379,8 +392,8 @@ impl Analysis {
 }
 
 impl Analysis {
-    /// The runs the stride animations show: each set at first exposure, then adapted, that
-    /// completed a stride.
+    /// The runs the stride animations show and the OpenSim files hold: each set at first
+    /// exposure, then adapted, that completed a stride.
     fn animated(&self) -> Vec<String> {
         let mut names: Vec<&String> = self.summaries.keys().collect();
         let adapted: Vec<String> = self

@@ -280,7 +280,7 @@ mod tests {
     #[test]
     fn the_neuromuscular_subject_runs_at_its_substep_and_the_others_at_the_plants() {
         let has = |o: &RunOptions, p: &str| o.params.iter().any(|x| x == p);
-        let nm = run_options("A", 20, 1.6, &[], &[]);
+        let nm = run_options("A", 20, 1.6, &[], &["plant.subject=2".to_owned()]);
         assert!(has(&nm, "plant.subject=2") && has(&nm, "plant.max_substep=0.00025"));
         assert!(has(&nm, "controller.stride_period=1.6") && has(&nm, "plant.stride_period=1.6"));
         let prescribed = run_options("A", 20, 1.3, &[], &["plant.subject=0".to_owned()]);
@@ -297,6 +297,7 @@ mod tests {
     fn adapted_runs_come_with_the_neuromuscular_subject_only() {
         let mut options = DemoOptions::paper("out".into());
         options.paper_only = true;
+        options.params = vec!["plant.subject=2".into()];
         let names = |o: &DemoOptions| -> Vec<String> {
             runs(o).unwrap().into_iter().map(|r| r.name).collect()
         };
@@ -319,7 +320,9 @@ mod tests {
             ("A", Exposure::Adapted)
         );
         assert_eq!(adapted.extra.len(), neuromuscular_subject::reflex::COUNT);
-        options.params = vec!["plant.subject=0".into()];
-        assert_eq!(names(&options), ["A", "B", "C", "D"]);
+        for other in [vec![], vec!["plant.subject=0".to_owned()]] {
+            options.params = other;
+            assert_eq!(names(&options), ["A", "B", "C", "D"]);
+        }
     }
 }

@@ -19,15 +19,21 @@
 //! - **Numerics**: the body's substep is [`SUBSTEP`], the one every committed gains file was
 //!   found with (their provenance), so that a run is the walk the gains were scored on.
 //!
-//! `--param plant.subject=0` (or 1) runs the plant's other subjects for comparison: the paper's
-//! 1.3 s stride, no warm-up, no adapted runs.
+//! `--param plant.subject=2` selects this subject; without it (and with `plant.subject=0` or 1)
+//! the demo runs the plant's prescribed subjects as before: the paper's 1.3 s stride, no
+//! warm-up, no adapted runs ([`DEFAULT_SUBJECT`]).
 
 use anyhow::{Result, bail};
 use legsim_gait::{Columns, Table};
 use neuromuscular_subject::reflex::Gains;
 
-/// The plant's code of the neuromuscular amputee (`plant.subject`), the demo's subject.
+/// The plant's code of the neuromuscular amputee (`plant.subject`).
 pub const NEUROMUSCULAR: i64 = 2;
+
+/// The demo's subject without a `--param plant.subject=N`: the plant's own default, the
+/// prescribed residual limb, until the neuromuscular subject's OpenSim export and whole-body
+/// figures are in (issue 28); `--param plant.subject=2` runs this module's experiment.
+pub const DEFAULT_SUBJECT: i64 = 0;
 
 /// The subject's own stride before the paper's controller (s): the amputee with the ideal
 /// ankle on the committed gains, 0.7 m/s (tools/subject known answer 1.578 s, rounded as the
@@ -39,14 +45,14 @@ pub use legsim_subject::walk::WARM_UP_STRIDES;
 /// The body's substep with the neuromuscular subject (s): `legsim subject`'s walks'.
 pub const SUBSTEP: f64 = 2.5e-4;
 
-/// The subject of the runs: the last `plant.subject=N` of `params`, else [`NEUROMUSCULAR`].
+/// The subject of the runs: the last `plant.subject=N` of `params`, else [`DEFAULT_SUBJECT`].
 pub fn subject_code(params: &[String]) -> Result<i64> {
     let Some(value) = params
         .iter()
         .rev()
         .find_map(|p| p.strip_prefix("plant.subject="))
     else {
-        return Ok(NEUROMUSCULAR);
+        return Ok(DEFAULT_SUBJECT);
     };
     match value.trim().parse::<f64>() {
         Ok(v) if v.fract() == 0.0 && (0.0..=2.0).contains(&v) => Ok(v as i64),
@@ -154,6 +160,7 @@ pub fn walk_table(walks: &std::collections::BTreeMap<String, Walk>) -> String {
     for (name, w) in walks {
         let r = w.record.as_ref();
         let exposure = r.map_or("-", |r| match r.exposure {
+            _ if r.subject != NEUROMUSCULAR => "prescribed",
             Exposure::FirstExposure => "first exposure",
             Exposure::Adapted => "adapted",
         });
@@ -182,8 +189,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_subject_is_the_last_override_or_the_neuromuscular_one() {
-        assert_eq!(subject_code(&[]).unwrap(), 2);
+    fn the_subject_is_the_last_override_or_the_default() {
+        assert_eq!(subject_code(&[]).unwrap(), DEFAULT_SUBJECT);
         let params = ["plant.subject=2", "plant.subject=0"].map(str::to_owned);
         assert_eq!(subject_code(&params).unwrap(), 0);
         let bad = ["plant.subject=3".to_owned()];

@@ -38,7 +38,9 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub system: Option<PathBuf>,
     /// Override a parameter of every run, INSTANCE.NAME=VALUE (repeatable), after the
-    /// protocol's own (e.g. `--param plant.residual_limb=0` for the prescribed residual limb).
+    /// protocol's own (e.g. `--param plant.residual_limb=1` for the held walker;
+    /// `--param plant.subject=2` for the neuromuscular amputee, each set then at first exposure
+    /// and adapted, the controller's stride period synchronised with the subject's by a warm-up).
     #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
     pub params: Vec<String>,
 }
