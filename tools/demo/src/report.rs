@@ -137,6 +137,7 @@ pub fn table<'a>(
             |v| format!("{v:>width$.decimals$}"),
         )
     };
+    let runs_for_body = runs.clone();
     for (name, r) in runs {
         let grf = r.vertical_grf_bw.map_or_else(
             || format!("{:>18}  {:>14}  {:>14}", "n/a", "n/a", "n/a"),
@@ -159,6 +160,60 @@ pub fn table<'a>(
             opt(l.stop_engaged_percent, 17, 1),
             opt(l.peak_stop_torque_nm, 15, 1),
             opt(l.drive_limited_percent, 17, 1),
+        );
+    }
+    out.push_str(&body_table(runs_for_body));
+    out
+}
+
+/// The whole body of the runs that have one (the neuromuscular subject): the intact foot's
+/// GRF humps over its own strides, the trunk's pitch, the steps, the drift, the mean
+/// activation of the intact leg's and the residual thigh's units.
+fn body_table<'a>(runs: impl IntoIterator<Item = (&'a str, &'a PlantReport)>) -> String {
+    let bodies: Vec<_> = runs
+        .into_iter()
+        .filter_map(|(name, r)| Some((name, r.body?)))
+        .collect();
+    if bodies.is_empty() {
+        return String::new();
+    }
+    let mut out = String::from(
+        "\nrun           intact GRF hump 1 / valley / hump 2 (BW @%)  trunk pitch (deg)  \
+         step P / I (s)  step length P / I (m)  drift (m)  activation intact / residual\n",
+    );
+    for (name, b) in bodies {
+        let grf = b.intact_vertical_grf_bw.map_or_else(
+            || format!("{:>41}", "n/a"),
+            |g| {
+                format!(
+                    "{:>5.2} @{:>3.0} / {:>4.2} @{:>3.0} / {:>4.2} @{:>3.0}",
+                    g.first_hump.value,
+                    g.first_hump.percent,
+                    g.valley.value,
+                    g.valley.percent,
+                    g.second_hump.value,
+                    g.second_hump.percent,
+                )
+            },
+        );
+        let step = |s: Option<legsim_gait::body_report::Step>,
+                    f: fn(&legsim_gait::body_report::Step) -> f64| {
+            s.map_or_else(|| "n/a".to_owned(), |s| format!("{:.2}", f(&s)))
+        };
+        let intact = b.mean_activation[..7].iter().sum::<f64>() / 7.0;
+        let residual = b.mean_activation[7..].iter().sum::<f64>() / 3.0;
+        let _ = writeln!(
+            out,
+            "{name:<12}  {grf:>43}  {:>6.1} .. {:>5.1}  {:>6} / {:<6} {:>8} / {:<8}  {:>9.2}  {:>8.3} / {:.3}",
+            b.trunk_pitch_deg.min,
+            b.trunk_pitch_deg.max,
+            step(b.prosthetic_step, |s| s.time_s),
+            step(b.intact_step, |s| s.time_s),
+            step(b.prosthetic_step, |s| s.length_m),
+            step(b.intact_step, |s| s.length_m),
+            b.drift_m,
+            intact,
+            residual,
         );
     }
     out

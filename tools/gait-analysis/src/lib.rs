@@ -20,6 +20,7 @@
 
 use anyhow::{Context, Result, bail};
 
+pub mod body_report;
 pub mod normative;
 pub mod report;
 pub mod synthetic;

@@ -171,6 +171,8 @@ pub struct PlantReport {
     pub vertical_grf_bw: Option<GrfHumps>,
     /// Stops and drive envelope, over the samples of the analysed strides.
     pub limits: Limits,
+    /// The whole body (the neuromuscular subject's outputs); `None` without them.
+    pub body: Option<crate::body_report::BodyReport>,
 }
 
 /// The report on the last `average_last` complete strides of `table` (the strides
@@ -221,6 +223,7 @@ pub fn plant_report<T: Columns + ?Sized>(
             table.column(col::STOP_TORQUE).map(samples).as_deref(),
             table.column(col::DRIVE_LIMITED).map(samples).as_deref(),
         ),
+        body: crate::body_report::body_report(table, used, subject.weight_n()),
     })
 }
 
