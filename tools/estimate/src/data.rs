@@ -150,7 +150,9 @@ pub fn parse_csv(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> 
     }
     let table = Table::parse(text)?;
     let has = |c: &str| table.header.iter().any(|h| h == c);
-    if has("ankle_moment_on_foot_Nm") {
+    if has(legsim_gait::col::GAIT_PHASE) && has(legsim_gait::col::APPLIED_TORQUE) {
+        read_results(text)
+    } else if has("ankle_moment_on_foot_Nm") {
         read_winter(&table, opts)
     } else if has("speed") && has("quantity") && has("joint") {
         read_schwartz(&table, opts)
@@ -220,6 +222,35 @@ impl Table {
     fn lines(&self) -> Vec<u64> {
         self.rows.iter().map(|r| r.0).collect()
     }
+}
+
+/// A results CSV of `legsim run` or `legsim demo` (the paper's workflow turned around: the
+/// impedance of a co-simulated controller from its run): the mean over every complete stride
+/// (the plant's `gait_phase` wraps, as the demo's analysis cuts them) of `plant.ankle_angle`,
+/// `plant.ankle_velocity` and `plant.applied_torque` (the torque that reached the joint,
+/// plantarflexor positive, as the paper measured it), on 100 points of the true gait cycle.
+fn read_results(text: &str) -> Result<GaitData, DataError> {
+    use legsim_gait::{Columns, col};
+    fn other(e: impl std::fmt::Display) -> DataError {
+        DataError::Other(format!("results CSV: {e:#}"))
+    }
+    let table = legsim_gait::Table::from_csv(text.as_bytes()).map_err(other)?;
+    let cycle = legsim_gait::analyse(&table, usize::MAX).map_err(other)?;
+    let phase = table.require(col::GAIT_PHASE).map_err(other)?;
+    let strides = legsim_gait::complete_strides(phase);
+    let velocity = table.require("plant.ankle_velocity").map_err(other)?;
+    let velocity = legsim_gait::ensemble(phase, velocity, &strides).map_err(other)?;
+    // 0 .. 99 %: the 100 % point is the next stride's 0 %.
+    let points = legsim_gait::POINTS - 1;
+    Ok(GaitData {
+        t: (0..points).map(|i| i as f64 / points as f64).collect(),
+        theta: cycle.angle.mean[..points].to_vec(),
+        theta_dot: velocity.mean[..points].to_vec(),
+        tau: cycle.torque.mean[..points].to_vec(),
+        format: format!("legsim results ({} strides)", cycle.strides_used),
+        stride_period: Some(cycle.stride_duration),
+        stride_period_source: "the mean stride of the results (plant.gait_phase)".into(),
+    })
 }
 
 fn read_generic(table: &Table, opts: &ReadOptions) -> Result<GaitData, DataError> {
@@ -558,6 +589,59 @@ fn covers_cycle(t: &[f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A results CSV as the master writes it: the synthetic gait of legsim-gait, 4 strides.
+    fn results_csv() -> String {
+        let mut columns = legsim_gait::synthetic::columns(4, 0.0);
+        let angle = columns[2].1.clone();
+        let velocity: Vec<f64> = (0..angle.len())
+            .map(|i| {
+                let (a, b) = (i.saturating_sub(1), (i + 1).min(angle.len() - 1));
+                (angle[b] - angle[a]) / ((b - a) as f64 * legsim_gait::synthetic::STEP)
+            })
+            .collect();
+        columns.push(("plant.ankle_velocity".into(), velocity));
+        let mut text = columns
+            .iter()
+            .map(|c| c.0.as_str())
+            .collect::<Vec<_>>()
+            .join(",");
+        for i in 0..columns[0].1.len() {
+            text.push('\n');
+            let row: Vec<String> = columns.iter().map(|c| c.1[i].to_string()).collect();
+            text.push_str(&row.join(","));
+        }
+        text
+    }
+
+    #[test]
+    fn a_results_csv_is_read_as_its_mean_stride() {
+        let opts = ReadOptions::default();
+        let d = parse_csv(&results_csv(), &opts).unwrap();
+        assert_eq!(d.len(), 100);
+        assert!(
+            d.format.starts_with("legsim results (4 strides)"),
+            "{}",
+            d.format
+        );
+        assert!((d.stride_period.unwrap() - legsim_gait::synthetic::PERIOD).abs() < 1e-9);
+        for i in 0..100 {
+            let s = d.t[i];
+            let w = std::f64::consts::TAU;
+            assert!(
+                (d.theta[i] - 0.2 * (w * s).sin()).abs() < 1e-3,
+                "angle at {s}"
+            );
+            let rate = 0.2 * w / legsim_gait::synthetic::PERIOD * (w * s).cos();
+            assert!((d.theta_dot[i] - rate).abs() < 2e-2, "velocity at {s}");
+            let tau = legsim_gait::synthetic::torque(s, 0.0);
+            assert!(
+                (d.tau[i] - tau).abs() < 0.5,
+                "torque at {s}: {} vs {tau}",
+                d.tau[i]
+            );
+        }
+    }
 
     #[test]
     fn derivative_of_a_sine_is_second_order() {
