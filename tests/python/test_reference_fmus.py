@@ -3,9 +3,10 @@
 They are at ../shared/tools/reference-fmus/{fmi2,fmi3} from the repository root (built from
 modelica/Reference-FMUs, see the README there); where the folder is absent (outside CI) every
 test here skips and says why. Each run uses the FMU's own DefaultExperiment (step and stop time)
-in both tools (its stepSize, or 0.01 s where it gives none, passed to both explicitly: fmpy
-doubles a step that makes more than 1000 rows, and picks its own where none is given), and
-every output must be equal to fmpy's: exactly, or to 1e-12 of the signal's
+in both tools (its stepSize passed to both explicitly, since fmpy doubles a step that makes
+more than 1000 rows; where the FMU gives none, neither tool is given one: both pick fmpy's
+default, 0.002 s for Resource's 1 s; for FMI 3.0 fmpy 0.3.32 takes the whole run as one step
+then, so both are given that 0.002 s), and every output must be equal to fmpy's: exactly, or to 1e-12 of the signal's
 range (printing and parsing a double in decimal).
 
 Stair asks to end the simulation at t = 9 s (FMI 2.0: fmi2Discard from fmi2DoStep, then
@@ -14,7 +15,7 @@ fmi2LastSuccessfulTime (FMI 2.0) or the step's end (FMI 3.0), and stops; `legsim
 the same, exit 0 and say which instance ended the run and when.
 
 Not here yet (issue 29): Feedthrough (types other than Float64, Int32, Boolean, String),
-StateSpace (arrays) and Clocks; the default step where an FMU gives none.
+StateSpace (arrays) and Clocks.
 """
 
 import csv
@@ -30,7 +31,6 @@ RUNS = [("fmi2", m) for m in ["BouncingBall", "Dahlquist", "VanDerPol", "Stair",
     ("fmi3", m) for m in ["BouncingBall", "Dahlquist", "VanDerPol", "Stair", "Resource"]
 ]
 TOLERANCE = 1e-12
-STEP_WHERE_NONE = 0.01  # s
 
 
 def reference_fmu(version, model):
@@ -58,12 +58,15 @@ def test_equal_to_fmpy(legsim, tmp_path, version, model):
     fmu = reference_fmu(version, model)
     out = tmp_path / f"{model}.csv"
     experiment = fmpy.read_model_description(str(fmu)).defaultExperiment
-    step = float(experiment.stepSize) if experiment and experiment.stepSize else STEP_WHERE_NONE
-    run = subprocess.run([str(legsim), "run", str(fmu), "--out", str(out), "--step", str(step)],
+    step = float(experiment.stepSize) if experiment and experiment.stepSize else None
+    if step is None and version == "fmi3":
+        step = fmpy.util.auto_interval(float(experiment.stopTime) - float(experiment.startTime))
+    given = ["--step", str(step)] if step else []
+    run = subprocess.run([str(legsim), "run", str(fmu), "--out", str(out), *given],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     ours = read_legsim_csv(out)
-    theirs = fmpy.simulate_fmu(str(fmu), output_interval=step)
+    theirs = fmpy.simulate_fmu(str(fmu), output_interval=step)  # None: fmpy's own default
     assert len(ours["time"]) == len(theirs), (len(ours["time"]), len(theirs))
     # An FMI 3.0 <Alias> (BouncingBall's h_ft) is the variable it aliases: fmpy records it as a
     # column of its own, legsim records the variable once.

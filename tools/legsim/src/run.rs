@@ -14,7 +14,9 @@ pub struct Args {
     /// Stop time in s (default: the SSD's DefaultExperiment).
     #[arg(long)]
     pub stop_time: Option<f64>,
-    /// Communication step in s (default: the SSD's OSP baseStepSize, else the FMUs').
+    /// Communication step in s (default: the SSD's OSP baseStepSize, else the FMUs'
+    /// DefaultExperiment stepSize, else fmpy's rule: a round step that cuts the run into 500 to
+    /// 1000 steps, e.g. 0.002 s for 1 s).
     #[arg(long)]
     pub step: Option<f64>,
     /// Override a parameter: INSTANCE.NAME=VALUE, or a system-level parameter NAME=VALUE; for

@@ -72,7 +72,7 @@ pub(super) fn experiment(
                 .filter_map(|d| d.step_size)
                 .reduce(f64::min)
         })
-        .ok_or_else(|| anyhow!("no step size: pass --step"))?;
+        .unwrap_or_else(|| default_step(stop - start));
     check_experiment(
         start,
         stop,
@@ -81,6 +81,30 @@ pub(super) fn experiment(
         &origin(options.step.is_some(), "--step"),
     )?;
     Ok((start, stop, step))
+}
+
+/// The communication step when neither the command, the SSD nor any FMU gives one: fmpy's
+/// rule (`fmpy.util.auto_interval`), a power of ten times 1, 2, 4 or 5 (or their fifths to
+/// halves) that cuts `duration` into 500 to 1000 steps: a round step that prints short time
+/// stamps, and the same rows fmpy records for the same FMU.
+pub fn default_step(duration: f64) -> f64 {
+    let h = 10f64.powf(duration.log10().round_ties_even() - 3.0);
+    let samples = duration / h;
+    if samples >= 2500.0 {
+        h * 5.0
+    } else if samples >= 2000.0 {
+        h * 4.0
+    } else if samples >= 1000.0 {
+        h * 2.0
+    } else if samples <= 200.0 {
+        h / 5.0
+    } else if samples <= 250.0 {
+        h / 4.0
+    } else if samples <= 500.0 {
+        h / 2.0
+    } else {
+        h
+    }
 }
 
 /// Checks the numeric options that need no system: `--stop-time` finite, `--step` finite,
@@ -186,4 +210,24 @@ fn num(v: f64) -> String {
 /// a relative 1e-9 of a step, so 26/0.001 gives exactly 26000).
 pub(super) fn step_count(start: f64, stop: f64, step: f64) -> u64 {
     ((stop - start) / step + 1e-9).floor() as u64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::default_step;
+
+    #[test]
+    fn the_default_step_is_fmpys() {
+        // fmpy.util.auto_interval of the same durations.
+        for (duration, step) in [
+            (1.0, 0.002),
+            (2.0, 0.004),
+            (3.0, 0.005),
+            (10.0, 0.02),
+            (0.5, 0.0005),
+        ] {
+            let h = default_step(duration);
+            assert!((h - step).abs() < 1e-15 * step.max(1.0), "{duration}: {h}");
+        }
+    }
 }
