@@ -119,6 +119,7 @@ def test_inverse_dynamics_gives_back_the_ankle_torque(exported):
     expected = np.interp(t_id, t, on_foot - 0.05 * acceleration)
     error = moment - expected
     rms = float(np.sqrt(np.mean(error ** 2)))
+    print(f"inverse dynamics: RMS {rms:.3f} N.m against the applied torque")
     assert np.max(np.abs(expected)) > 40.0
     assert rms < 0.5, rms
     assert np.percentile(np.abs(error), 99) < 1.5

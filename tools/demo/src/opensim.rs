@@ -12,7 +12,11 @@ use prosthesis_plant::opensim as osim;
 use prosthesis_plant::pose::Configuration;
 use prosthesis_plant::system::Physics;
 
-/// The plant outputs the export reads from the results.
+/// The plant outputs the export reads from the results. The heel's vertical force is the
+/// contact's, `grf_y - toe_force`, not `heel_force`: that is the load cell's reading, with its
+/// noise when `variability = 1` (down to -6 N in swing; on the demo's run of set A the
+/// inverse-dynamics check's RMS falls from 0.196 to 0.140 N.m with the contact's, as issue 29
+/// measured; tests/python/test_opensim.py's run, without the noise, 0.117 N.m).
 const COLUMNS: [&str; 9] = [
     "hip_x",
     "hip_height",
@@ -20,7 +24,7 @@ const COLUMNS: [&str; 9] = [
     "thigh_angle",
     "knee_angle",
     "ankle_angle",
-    "heel_force",
+    "grf_y",
     "toe_force",
     "grf_x",
 ];
@@ -188,7 +192,7 @@ fn loads(c: &Columns, physics: &Physics) -> Storage {
                 std::iter::once(c.time[i])
                     .chain(osim::ground_reaction(
                         physics,
-                        c.values[6][i],
+                        c.values[6][i] - c.values[7][i],
                         c.values[7][i],
                         c.values[8][i],
                     ))
