@@ -50,6 +50,16 @@ impl ScalarType {
     }
 }
 
+/// The first name two of `variables` share, if any: a name must be unique in ModelVariables
+/// (FMI 2.0, 2.2.7; FMI 3.0, 2.4.7), and a master addresses variables by it.
+pub fn duplicate_name(variables: &[ModelVariable]) -> Option<&str> {
+    let mut seen = std::collections::HashSet::with_capacity(variables.len());
+    variables
+        .iter()
+        .map(|v| v.name.as_str())
+        .find(|name| !seen.insert(*name))
+}
+
 /// One `<ScalarVariable>`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelVariable {

@@ -281,6 +281,11 @@ impl ModelDescription {
             .into_iter()
             .map(convert_variable)
             .collect::<Result<Vec<_>, _>>()?;
+        if let Some(name) = super::duplicate_name(&variables) {
+            return Err(invalid(format!(
+                "two variables are named {name:?} (a name must be unique in ModelVariables)"
+            )));
+        }
         let count = variables.len();
         let outputs = raw
             .model_structure
@@ -303,5 +308,37 @@ impl ModelDescription {
             outputs,
             declared,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_NAMED_X: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g">
+  <ModelVariables>
+    <ScalarVariable name="x" valueReference="0" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="x" valueReference="2" causality="input"><Real start="0"/></ScalarVariable>
+  </ModelVariables>
+</fmiModelDescription>"#;
+
+    #[test]
+    fn two_variables_of_one_name_are_refused_by_name() {
+        let e = ModelDescription::parse(TWO_NAMED_X)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("two variables are named \"x\""), "{e}");
+        let fmi3 = TWO_NAMED_X
+            .replace(
+                "fmiVersion=\"2.0\"",
+                "fmiVersion=\"3.0\" instantiationToken=\"g\"",
+            )
+            .replace("<ScalarVariable", "<Float64")
+            .replace("</ScalarVariable>", "</Float64>")
+            .replace("<Real/>", "")
+            .replace("<Real start=\"0\"/>", "");
+        let e = ModelDescription::parse_fmi3(&fmi3).unwrap_err().to_string();
+        assert!(e.contains("two variables are named \"x\""), "{e}");
     }
 }

@@ -193,6 +193,9 @@ impl ModelDescription {
                 max: s.max,
             });
         }
+        if let Some(name) = super::duplicate_name(&variables) {
+            bail!("two variables are named {name:?} (a name must be unique in ModelVariables)");
+        }
         let index_of = |vr: u32| variables.iter().position(|v| v.value_reference == vr);
         let mut outputs = Vec::new();
         for unknown in raw.model_structure.map(|s| s.unknowns).unwrap_or_default() {

@@ -49,17 +49,33 @@ pub fn run(args: Args) -> Result<()> {
         if args.json {
             println!("{}", serde_json::to_string_pretty(&fmu)?);
         } else {
-            print!("{}", fmu_text(&fmu));
+            print!("{}", shown_as_text(&fmu_text(&fmu)));
         }
     } else {
         let ssp = read_ssp(&args.file)?;
         if args.json {
             println!("{}", serde_json::to_string_pretty(&ssp)?);
         } else {
-            print!("{}", ssp_text(&ssp, args.parameters));
+            print!("{}", shown_as_text(&ssp_text(&ssp, args.parameters)));
         }
     }
     Ok(())
+}
+
+/// `text` with every control character but the line break escaped (`\u{1b}` for ESC): the
+/// names and descriptions come from the file, and a terminal must show them, not obey them
+/// (an ESC sequence in a description could clear the screen or retitle the window). JSON
+/// escapes them already.
+fn shown_as_text(text: &str) -> String {
+    let mut shown = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() && c != '\n' {
+            shown.extend(c.escape_unicode());
+        } else {
+            shown.push(c);
+        }
+    }
+    shown
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -572,6 +588,16 @@ pub fn ssp_text(ssp: &SspInfo, with_values: bool) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn control_sequences_from_a_file_are_shown_not_obeyed() {
+        let shown = shown_as_text("title \u{1b}]0;owned\u{7}\tand \u{1b}[2J\nnext line\n");
+        assert_eq!(
+            shown,
+            "title \\u{1b}]0;owned\\u{7}\\u{9}and \\u{1b}[2J\nnext line\n"
+        );
+        assert!(!shown.chars().any(|c| c.is_control() && c != '\n'));
+    }
 
     const MD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="M" guid="{x}" version="2" author="a &amp; b">
