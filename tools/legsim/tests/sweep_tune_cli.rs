@@ -186,6 +186,40 @@ fn a_sweep_plot_without_a_metric_draws_push_off_power() {
 }
 
 #[test]
+fn tune_with_max_iters_0_evaluates_the_start_only() {
+    let ssp = harness::treadmill_ssp();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tune");
+    let stderr = ok(&legsim(&[
+        "tune",
+        ssp.to_str().unwrap(),
+        "--tune",
+        "controller.alpha=0.5:1.5:1",
+        "--tune",
+        "controller.beta=0.5:1.5:1",
+        "--param",
+        "controller.gamma=15",
+        "--stop-time",
+        STOP,
+        "--average-last",
+        "2",
+        "--max-iters",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    let (header, rows) = csv_rows(&out.join("history.csv"));
+    assert_eq!(rows.len(), 1, "{stderr}");
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    assert_eq!(rows[0][column("controller.alpha")], "1");
+    assert_eq!(rows[0][column("controller.beta")], "1");
+    assert!(
+        stderr.contains("the start evaluated, no search"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn tune_improves_on_its_start_within_the_bounds() {
     let ssp = harness::treadmill_ssp();
     let ssp = ssp.to_str().unwrap();

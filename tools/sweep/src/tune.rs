@@ -446,21 +446,34 @@ impl Tune {
             sink: &sink,
             bar: &bar,
         };
-        let solver = NelderMead::new(self.initial_simplex())
-            .with_sd_tolerance(self.tolerance)
-            .context("Nelder-Mead settings")?;
-        let result = Executor::new(problem, solver)
-            .configure(|state| state.max_iters(self.max_iters))
-            .run()
-            .map_err(|e| anyhow::anyhow!("{e:#}"))
-            .context("the search stopped")?;
-        bar.finish_and_clear();
-        let state = result.state();
-        let termination = match state.get_termination_status() {
-            TerminationStatus::Terminated(reason) => reason.text().to_string(),
-            TerminationStatus::NotTerminated => "not terminated".to_string(),
+        let (iterations, termination) = if self.max_iters == 0 {
+            // As the help says: the start alone (Nelder-Mead's initialisation would evaluate
+            // the whole starting simplex and could report a vertex as the result).
+            problem
+                .cost(&self.initial_simplex()[0])
+                .map_err(|e| anyhow::anyhow!("{e:#}"))
+                .context("the start's evaluation")?;
+            (
+                0,
+                "--max-iters 0: the start evaluated, no search".to_string(),
+            )
+        } else {
+            let solver = NelderMead::new(self.initial_simplex())
+                .with_sd_tolerance(self.tolerance)
+                .context("Nelder-Mead settings")?;
+            let result = Executor::new(problem, solver)
+                .configure(|state| state.max_iters(self.max_iters))
+                .run()
+                .map_err(|e| anyhow::anyhow!("{e:#}"))
+                .context("the search stopped")?;
+            let state = result.state();
+            let termination = match state.get_termination_status() {
+                TerminationStatus::Terminated(reason) => reason.text().to_string(),
+                TerminationStatus::NotTerminated => "not terminated".to_string(),
+            };
+            (state.get_iter(), termination)
         };
-        let iterations = state.get_iter();
+        bar.finish_and_clear();
         let history = history.into_inner().unwrap_or_else(|e| e.into_inner());
         let best = history
             .iter()
