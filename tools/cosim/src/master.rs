@@ -32,7 +32,7 @@ mod recording;
 mod stages;
 mod step_control;
 
-pub use assignments::check_assignments;
+pub use assignments::{check_assignments, check_assignments_with};
 pub use experiment::{MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, check_experiment, check_options};
 pub use step_control::{Rollback, coupling_error};
 

@@ -183,18 +183,29 @@ pub fn override_assignments(
     set: Option<&str>,
     overrides: &[String],
 ) -> Result<Vec<Assignment>> {
+    override_assignments_as(system, set, overrides, "--param")
+}
+
+/// [`override_assignments`] of values the user gave through `option` (`--grid`, `--tune`):
+/// their messages quote that option.
+pub fn override_assignments_as(
+    system: &SystemStructure,
+    set: Option<&str>,
+    overrides: &[String],
+    option: &str,
+) -> Result<Vec<Assignment>> {
     let mut out = Vec::new();
     for text in overrides {
         let Some((name, value)) = text.split_once('=') else {
-            bail!("--param {text:?}: expected INSTANCE.NAME=VALUE");
+            bail!("{option} {text:?}: expected INSTANCE.NAME=VALUE");
         };
         let raw = value.to_string();
         let (name, value) = (name.trim(), parse_override_value(value));
-        let origin = format!("--param {text}");
+        let origin = format!("{option} {text}");
         let targets = override_targets(system, set, name);
         if targets.is_empty() {
             bail!(
-                "--param {text:?}: {name:?} is neither INSTANCE.NAME of a component ({}) nor a system-level parameter",
+                "{option} {text:?}: {name:?} is neither INSTANCE.NAME of a component ({}) nor a system-level parameter",
                 system
                     .components
                     .iter()

@@ -474,3 +474,43 @@ fn tune_refuses_bad_input_clearly() {
     ]));
     assert!(e.contains("cannot open the system"), "{e}");
 }
+
+/// A misspelt name in `--grid` or `--tune` is reported as that option, as typed.
+#[test]
+fn a_bad_grid_or_tune_name_is_reported_by_its_option() {
+    let ssp = harness::treadmill_ssp();
+    let ssp = ssp.to_str().unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let runs = dir.path().join("runs.csv");
+    let tuned = dir.path().join("tune");
+    for (args, option) in [
+        (
+            vec![
+                "sweep",
+                ssp,
+                "--grid",
+                "controller.alpah=0.5,1",
+                "--out",
+                runs.to_str().unwrap(),
+            ],
+            "--grid controller.alpah=0.5",
+        ),
+        (
+            vec![
+                "tune",
+                ssp,
+                "--tune",
+                "controller.alpah=0.5:1.5:1",
+                "--out",
+                tuned.to_str().unwrap(),
+            ],
+            "--tune controller.alpah=1",
+        ),
+    ] {
+        let output = legsim(&args);
+        let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+        assert!(!output.status.success(), "{stderr}");
+        assert!(stderr.contains(option), "{option}: {stderr}");
+        assert!(!stderr.contains("--param"), "{stderr}");
+    }
+}

@@ -154,7 +154,11 @@ impl Sweep {
             .with_context(|| format!("cannot open the system {}", self.system.display()))?;
         // Every name of --param and --grid against the FMUs, before the first run and before
         // the output is touched: a misspelt name would fail every run.
-        legsim_cosim::check_assignments(staged.package(0), &self.options(0)?)
+        let point = self
+            .grid
+            .assignments(0)
+            .context("run 0 is outside the grid")?;
+        legsim_cosim::check_assignments_with(staged.package(0), &self.base, &point, "--grid")
             .context("checking the sweep's parameters before the first run")?;
         let (file, done) =
             RunsFile::open(out, runs::header(&self.grid, &self.metrics), &self.grid)?;

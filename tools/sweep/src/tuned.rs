@@ -14,13 +14,12 @@ use crate::tune::{Target, Tune, TuneReport, history_writer};
 /// Checks every fixed `--param` and every `--tune` name (at its start value) against the FMUs
 /// of `package`, so that a typo fails before the first evaluation.
 pub fn check_names(tune: &Tune, package: &Package) -> Result<()> {
-    let mut probe = tune.base.clone();
-    probe.params.extend(
-        tune.bounds
-            .iter()
-            .map(|b| format!("{}={}", b.name, b.start.unwrap_or(0.5 * (b.lo + b.hi)))),
-    );
-    legsim_cosim::check_assignments(package, &probe)
+    let start: Vec<String> = tune
+        .bounds
+        .iter()
+        .map(|b| format!("{}={}", b.name, b.start.unwrap_or(0.5 * (b.lo + b.hi))))
+        .collect();
+    legsim_cosim::check_assignments_with(package, &tune.base, &start, "--tune")
         .context("checking the tuned parameters before the first evaluation")
 }
 

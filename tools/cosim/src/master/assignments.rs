@@ -60,8 +60,27 @@ fn real_value(a: &Assignment) -> Result<f64> {
 /// package's FMUs and has a value of its type: what a sweep or a tuning checks before its
 /// first run (a misspelt name would otherwise fail every run).
 pub fn check_assignments(package: &Package, options: &RunOptions) -> Result<()> {
+    check_assignments_with(package, options, &[], "--param")
+}
+
+/// [`check_assignments`] of `options` and of `extra` `INSTANCE.NAME=VALUE` values the user gave
+/// through `option` (a sweep's `--grid`, a tuning's `--tune`), whose messages quote it.
+pub fn check_assignments_with(
+    package: &Package,
+    options: &RunOptions,
+    extra: &[String],
+    option: &str,
+) -> Result<()> {
     let members = open_members(package)?;
-    for a in &assignments(&package.structure, options)? {
+    let set = options.parameter_set.as_deref();
+    let mut all = assignments(&package.structure, options)?;
+    all.extend(params::override_assignments_as(
+        &package.structure,
+        set,
+        extra,
+        option,
+    )?);
+    for a in &all {
         let m = member_index(&members, &a.instance).with_context(|| a.origin.clone())?;
         settable(&members[m], a)?;
     }
