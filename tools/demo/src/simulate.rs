@@ -229,7 +229,7 @@ fn simulate(
     let ended = summary.ended.as_ref().map(|e| e.time);
     match ended {
         Some(t) => eprintln!(
-            "legsim demo: {name}: {} rows; the plant ended the run at t = {t} s (the subject \
+            "legsim demo: {name}: {} rows; the plant ended the run at t = {t:.3} s (the subject \
              fell or stepped off the belt)",
             summary.rows
         ),
