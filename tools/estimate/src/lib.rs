@@ -164,6 +164,38 @@ pub struct Estimate {
     pub tau_fit: Vec<f64>,
     pub elapsed_s: f64,
     pub options: Options,
+    /// What the answer's constraints hold, not the data: each `theta_eq[i]` searched and found
+    /// on its bound (`--theta-eq-bounds`), and K or D reaching 0 where positivity holds it (as
+    /// scipy's `active_mask` and MATLAB's `lambda` say of theirs). Empty: nothing on a bound.
+    pub at_bounds: Vec<String>,
+}
+
+/// Distance from a bound (rad, or N.m/rad and N.m.s/rad for K and D's minima) at which a value
+/// counts as on it: well below what the data resolve, well above the solver's tolerance.
+pub const ON_BOUND: f64 = 1e-6;
+
+/// The answer's values that are on their bounds ([`Estimate::at_bounds`]).
+fn at_bounds(opts: &Options, theta_eq: &[f64], k_min: f64, d_min: f64) -> Vec<String> {
+    let (lo, hi) = opts.theta_eq_bounds;
+    let mut on = Vec::new();
+    if opts.theta_eq.is_none() {
+        for (i, &t) in theta_eq.iter().enumerate() {
+            if (t - lo).abs() <= ON_BOUND || (t - hi).abs() <= ON_BOUND {
+                let bound = if (t - lo).abs() <= ON_BOUND { lo } else { hi };
+                on.push(format!(
+                    "theta_eq[{i}] = {t:.4} rad, on its bound {bound:.4}"
+                ));
+            }
+        }
+    }
+    for (name, min) in [("K", k_min), ("D", d_min)] {
+        if min.abs() <= ON_BOUND {
+            on.push(format!(
+                "{name} reaches 0 (its positivity bound) within the cycle"
+            ));
+        }
+    }
+    on
 }
 
 /// The finest positivity grid step (`--grid-step`): the data are sampled at most every 1e-3
@@ -215,7 +247,9 @@ pub fn estimate(data: &GaitData, opts: &Options) -> Result<Estimate, EstimateErr
         .map(|(r, t)| r + t)
         .collect();
     let (k_min, d_min) = impedance_minima(&impedance, 1e-3);
+    let at_bounds = at_bounds(opts, &impedance.theta_eq, k_min, d_min);
     Ok(Estimate {
+        at_bounds,
         fit: fit_statistics(&tau_fit, &fitted.tau),
         status: format!("{:?}", solution.status),
         iterations: solution.iterations,
@@ -381,4 +415,26 @@ fn search_equilibria(
     })
     .ok_or_else(|| EstimateError::Solver("no grid point gave a converged QP".into()))?;
     Ok((result.x, result.evaluations))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_on_their_bounds_are_named() {
+        let opts = Options::default();
+        let (lo, hi) = opts.theta_eq_bounds;
+        let on = at_bounds(&opts, &[lo, 0.1, hi - 0.5 * ON_BOUND], 0.3, 0.0);
+        assert_eq!(on.len(), 3, "{on:?}");
+        assert!(on[0].starts_with("theta_eq[0]") && on[1].starts_with("theta_eq[2]"));
+        assert!(on[2].starts_with("D reaches 0"));
+        assert!(at_bounds(&opts, &[0.0, 0.1], 0.3, 0.2).is_empty());
+        // Given equilibria are not estimated: none of them is reported.
+        let fixed = Options {
+            theta_eq: Some(vec![lo]),
+            ..Options::default()
+        };
+        assert!(at_bounds(&fixed, &[lo], 0.3, 0.2).is_empty());
+    }
 }

@@ -29,6 +29,7 @@ pub fn params_json(est: &Estimate, extra: Value) -> Value {
         "qp_solves": est.qp_solves,
         "k_min": est.k_min,
         "d_min": est.d_min,
+        "at_bounds": est.at_bounds,
         "elapsed_s": est.elapsed_s,
         "n_samples": est.data.len(),
         "units": {

@@ -248,6 +248,9 @@ fn print_summary(e: &est::Estimate) {
         "min K {:.4e}, min D {:.4e} on a 1e-3 grid",
         e.k_min, e.d_min
     );
+    for on in &e.at_bounds {
+        println!("on a bound: {on}: the constraint, not the data, sets it");
+    }
 }
 
 fn write_outputs(
