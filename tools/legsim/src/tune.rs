@@ -237,7 +237,23 @@ pub fn run(args: Args) -> Result<()> {
         best.objective, best.index
     );
     for (b, v) in tune.bounds.iter().zip(&best.params) {
-        println!("  {} = {v}", b.name);
+        // Within a millionth of the range of a bound: the bound, not the objective, stopped it
+        // (a search stopped there is no interior optimum, whatever the solver says).
+        let near = 1e-6 * (b.hi - b.lo);
+        let on = if (v - b.lo).abs() <= near {
+            format!(
+                "  (on its lower bound {}: the optimum may lie beyond it)",
+                b.lo
+            )
+        } else if (v - b.hi).abs() <= near {
+            format!(
+                "  (on its upper bound {}: the optimum may lie beyond it)",
+                b.hi
+            )
+        } else {
+            String::new()
+        };
+        println!("  {} = {v}{on}", b.name);
     }
     for (name, v) in tune.target.term_names().iter().zip(&best.terms) {
         println!("  ({name} = {v})");

@@ -514,3 +514,41 @@ fn a_bad_grid_or_tune_name_is_reported_by_its_option() {
         assert!(!stderr.contains("--param"), "{stderr}");
     }
 }
+
+/// A tuned parameter the search leaves on a bound is said to be there.
+#[test]
+fn a_tuned_value_on_its_bound_is_reported() {
+    let ssp = harness::treadmill_ssp();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tune");
+    let output = legsim(&[
+        "tune",
+        ssp.to_str().unwrap(),
+        "--tune",
+        "controller.alpha=0.5:1.0:0.9",
+        "--tune",
+        "controller.beta=0.5:1.5:1",
+        "--param",
+        "controller.gamma=15",
+        "--target",
+        "winter",
+        "--stop-time",
+        STOP,
+        "--average-last",
+        "2",
+        "--max-iters",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+    ok(&output);
+    assert!(
+        stdout.contains("controller.alpha = 1  (on its upper bound 1"),
+        "{stdout}"
+    );
+    assert!(
+        !stdout.contains("controller.beta = 0.6000000000000001  (on"),
+        "{stdout}"
+    );
+}
