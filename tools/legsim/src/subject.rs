@@ -8,7 +8,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use legsim_subject::gait::evaluate;
 use legsim_subject::optimize::{GainsFile, Settings, optimize, score};
 use legsim_subject::walk::walk;
@@ -114,6 +114,62 @@ fn start_gains(path: &Option<PathBuf>) -> Result<Gains> {
     }
 }
 
+/// Longest walk (s): an hour of walking; longer is no better a measure and ran unbounded.
+pub const MAX_DURATION: f64 = 3600.0;
+/// Most generations and candidates per generation: each candidate is a walk.
+pub const MAX_GENERATIONS: usize = 10_000;
+pub const POPULATION_RANGE: (usize, usize) = (4, 1000);
+/// Largest initial step in log space (a factor e^4 = 55 per unit).
+pub const MAX_SIGMA: f64 = 4.0;
+
+/// Refuses values outside the bounds, by option, before anything is allocated: the body, the
+/// belt, the stride estimate and the substep within the plant's own declared ranges (the walks
+/// run the plant), the duration within [`MAX_DURATION`].
+fn check_common(c: &Common) -> Result<()> {
+    for (option, name, value) in [
+        ("--speed", "belt_speed", c.speed),
+        ("--body-mass", "body_mass", c.body_mass),
+        ("--body-height", "body_height", c.body_height),
+        ("--stride-period", "stride_period", c.stride_period),
+        ("--substep", "max_substep", c.substep),
+    ] {
+        let (lo, hi) = legsim_subject::walk::plant_range(name)
+            .with_context(|| format!("the plant has no {name}"))?;
+        if !(value.is_finite() && value >= lo && value <= hi && value > 0.0) {
+            bail!("{option} {value} is outside the plant's {name} range [{lo}, {hi}] (and > 0)");
+        }
+    }
+    let per_ms = 1e-3 / c.substep;
+    if (per_ms - per_ms.round()).abs() > 1e-9 {
+        bail!(
+            "--substep {}: 1 ms must be a whole number of substeps",
+            c.substep
+        );
+    }
+    if !(c.duration.is_finite() && c.duration > 0.0 && c.duration <= MAX_DURATION) {
+        bail!("--duration {} is outside (0, {MAX_DURATION}] s", c.duration);
+    }
+    Ok(())
+}
+
+fn check_optimize(a: &OptimizeArgs) -> Result<()> {
+    check_common(&a.common)?;
+    if !(1..=MAX_GENERATIONS).contains(&a.generations) {
+        bail!(
+            "--generations {} is outside 1..={MAX_GENERATIONS}",
+            a.generations
+        );
+    }
+    let (lo, hi) = POPULATION_RANGE;
+    if !(lo..=hi).contains(&a.population) {
+        bail!("--population {} is outside {lo}..={hi}", a.population);
+    }
+    if !(a.sigma.is_finite() && a.sigma > 0.0 && a.sigma <= MAX_SIGMA) {
+        bail!("--sigma {} is outside (0, {MAX_SIGMA}]", a.sigma);
+    }
+    Ok(())
+}
+
 fn settings(c: &Common, seed: u64) -> Settings {
     let mut s = Settings::paper(seed);
     s.walk.belt_speed = c.speed;
@@ -147,6 +203,7 @@ fn optimize_paths(a: &OptimizeArgs) -> legsim_cosim::output::Paths {
 }
 
 fn run_optimize(a: OptimizeArgs) -> Result<()> {
+    check_optimize(&a)?;
     let start = start_gains(&a.common.gains)?;
     let mut s = settings(&a.common, a.seed);
     s.generations = a.generations;
@@ -188,6 +245,7 @@ fn run_optimize(a: OptimizeArgs) -> Result<()> {
 }
 
 fn run_walk(a: WalkArgs) -> Result<()> {
+    check_common(&a.common)?;
     let gains = start_gains(&a.common.gains)?;
     let s = settings(&a.common, 0);
     let trace = walk(&gains, &s.walk);

@@ -1046,3 +1046,30 @@ fn a_demo_that_fails_while_writing_leaves_its_earlier_outputs_whole() {
         assert!(any_partials(dir.path()).is_empty(), "{target}");
     }
 }
+
+/// `legsim subject`'s counts and physical options are bounded before anything is allocated or
+/// walked (issue 30, class 5): `--population 99999999999` aborted on an 800 GB allocation.
+#[test]
+fn subject_options_are_refused_by_name_before_allocation() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = p(dir.path());
+    for (option, value) in [
+        ("--population", "99999999999"),
+        ("--generations", "0"),
+        ("--sigma", "nan"),
+        ("--duration", "1e9"),
+        ("--substep", "0.0003"),
+        ("--body-mass", "1000"),
+        ("--stride-period", "0.1"),
+        ("--speed", "0"),
+    ] {
+        let o = legsim_within(
+            &["subject", "optimize", "--out", out, option, value],
+            Duration::from_secs(20),
+        );
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{option} {value}: {e}");
+        assert!(e.contains(option), "{option} {value}: {e}");
+    }
+    assert!(fs::read_dir(dir.path()).unwrap().next().is_none());
+}

@@ -86,6 +86,15 @@ pub struct WalkOptions {
     pub synchronise: bool,
 }
 
+/// The range the plant declares for its parameter `name` (the walks set the plant's body,
+/// belt, stride estimate and substep through them); `None` for a name it does not have.
+pub fn plant_range(name: &str) -> Option<(f64, f64)> {
+    use legsim_model::Model;
+    let info = prosthesis_plant::Plant::info();
+    let v = info.variable(info.value_reference(name)?)?;
+    Some((v.min.unwrap_or(f64::MIN), v.max.unwrap_or(f64::MAX)))
+}
+
 /// Strides of the synchronising warm-up walk.
 pub const WARM_UP_STRIDES: usize = 6;
 
