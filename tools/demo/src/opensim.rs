@@ -219,7 +219,8 @@ mod tests {
         for i in 0..3 {
             let t = i as f64 * 0.001;
             text.push_str(&format!(
-                "{t},0.0,0.9,0.005,{},0.1,-0.05,300,100,-40,12\n",
+                // grf_y 400 N of which the toe carries 100: the heel's contact force 300 N.
+                "{t},0.0,0.9,0.005,{},0.1,-0.05,400,100,-40,12\n",
                 std::f64::consts::FRAC_PI_2 + 0.2
             ));
         }
