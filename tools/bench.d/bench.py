@@ -263,13 +263,13 @@ def closed_loop(cfg, ssp):
     }
 
 
-def demo_memory(cfg):
+def demo_memory(cfg, extra=()):
     rss, walls = [], []
     gnu_time = Path("/usr/bin/time")
     for r in range(cfg.demo_rounds):
-        log(f"legsim demo round {r + 1}/{cfg.demo_rounds}")
+        log(f"legsim demo {' '.join(extra)} round {r + 1}/{cfg.demo_rounds}")
         with tempfile.TemporaryDirectory() as out:
-            cmd = [cfg.legsim, "demo", "--out", out, "--no-build"]
+            cmd = [cfg.legsim, "demo", "--out", out, "--no-build", *extra]
             if gnu_time.exists():
                 started = time.perf_counter()
                 p = subprocess.run([str(gnu_time), "-v", *cmd], cwd=ROOT, stdout=subprocess.DEVNULL,
@@ -352,6 +352,9 @@ def main():
     master = master_overhead(cfg, trivial)
     closed = closed_loop(cfg, treadmill)
     demo = demo_memory(cfg)
+    # Issue 28's target for the experiment on the neuromuscular subject: the four sets at first
+    # exposure and adapted (the adapted gains read, not recomputed), each after its warm-up.
+    demo_subject = demo_memory(cfg, ("--paper-only", "--param", "plant.subject=2"))
     device = device_loop(cfg)
     total = time.perf_counter() - started
     load_after = os.getloadavg()
@@ -416,6 +419,8 @@ def main():
             {k: (v / 2**20 if k in ("median", "min", "max") else v) for k, v in demo["rss"].items()},
             " MiB")
     t.time("memory", "legsim demo --no-build: wall time", demo["wall"], "< 2 s", 2.0)
+    t.time("memory", "legsim demo --no-build --paper-only --param plant.subject=2 (4 sets, first "
+           "exposure and adapted, warm-ups): wall time", demo_subject["wall"], "< 3 s", 3.0)
     for policy, r in device.items():
         secs = f"{cfg.device_seconds:g} s"
         rate = r["achieved_rate_hz"]
@@ -495,7 +500,8 @@ def main():
     if a.json:
         a.json.write_text(json.dumps({"machine": info, "criterion": crit, "estimator": est,
                                       "cvxpy": cvx, "master": master, "closed_loop": closed,
-                                      "demo": demo, "device": device}, indent=1))
+                                      "demo": demo, "demo_subject": demo_subject,
+                                      "device": device}, indent=1))
 
 
 if __name__ == "__main__":
