@@ -218,6 +218,19 @@ fn heel_strikes(data: &Storage, o: &OpenSimOptions) -> Result<Vec<f64>, DataErro
                 "--events needs at least two increasing heel-strike times, got {events:?}"
             )));
         }
+        // The same plausibility as a given stride period (`check_period`): a human stride.
+        if let Some(w) = events
+            .windows(2)
+            .find(|w| !(w[1] - w[0] > 0.1 && w[1] - w[0] < 10.0))
+        {
+            return Err(DataError::Other(format!(
+                "--events: the stride from {} to {} s lasts {} s, outside (0.1, 10) s (a \
+                 human stride; are the times in seconds, each a heel strike of one foot?)",
+                w[0],
+                w[1],
+                w[1] - w[0]
+            )));
+        }
         return Ok(events.clone());
     }
     let forces = match &o.forces {
@@ -386,6 +399,10 @@ mod tests {
         assert!(read(&storage(1.0), &o).unwrap().format.contains("3 cycles"));
         o.opensim.events = Some(vec![1.0]);
         assert!(read(&storage(1.0), &o).is_err());
+        // A 13 s stride is refused as a --stride-period of 13 s is (issue 30, class 4).
+        o.opensim.events = Some(vec![0.0, 13.0]);
+        let e = read(&storage(1.0), &o).unwrap_err().to_string();
+        assert!(e.contains("--events") && e.contains("lasts 13 s"), "{e}");
         let no_moment = storage(1.0).replace("ankle_angle_r_moment", "other");
         let e = read(&no_moment, &opts(Joint::Ankle))
             .unwrap_err()
