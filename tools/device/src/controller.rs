@@ -16,6 +16,10 @@ use crate::mapping::{NameMapping, Resolved};
 pub const INPUTS: [&str; 3] = ["ankle_angle", "ankle_velocity", "heel_force"];
 /// Controller outputs read every period (the first is the torque).
 pub const OUTPUTS: [&str; 5] = ["ankle_torque", "phase", "stiffness", "damping", "theta_eq"];
+/// Every contract signal the device connects on the controller.
+const CONNECTED: [&str; 8] = [
+    INPUTS[0], INPUTS[1], INPUTS[2], OUTPUTS[0], OUTPUTS[1], OUTPUTS[2], OUTPUTS[3], OUTPUTS[4],
+];
 
 /// One named parameter value, from an .ssv, the TOML config or `--param`.
 #[derive(Debug, Clone, PartialEq)]
@@ -180,20 +184,22 @@ pub fn open_and_initialize(
     echo_log: bool,
 ) -> Result<(Fmu, Instance)> {
     let none = NameMapping::default();
-    open_and_initialize_mapped(path, instance_name, assignments, &none, echo_log)
+    open_and_initialize_mapped(path, instance_name, assignments, &none, &[], echo_log)
 }
 
-/// [`open_and_initialize`] with the parameter names of `mapping` (checked first, whole).
+/// [`open_and_initialize`] with the parameter names of `mapping` (checked first, whole, with
+/// the contract signals the device `connected` on this FMU: `NameMapping::check`).
 pub fn open_and_initialize_mapped(
     path: &Path,
     instance_name: &str,
     assignments: &[ParamAssignment],
     mapping: &NameMapping,
+    connected: &[&str],
     echo_log: bool,
 ) -> Result<(Fmu, Instance)> {
     let fmu = Fmu::open(path).with_context(|| format!("{instance_name}: {}", path.display()))?;
     mapping
-        .check(&fmu.description)
+        .check(&fmu.description, connected)
         .with_context(|| format!("the name mapping onto {}", path.display()))?;
     // Debug categories only with echo_log: the importer keeps each log line as Strings, which
     // would allocate inside the loop. Errors are reported by the FMU whatever the setting.
@@ -253,8 +259,14 @@ impl Controller {
         mapping: &NameMapping,
         echo_log: bool,
     ) -> Result<Self> {
-        let (fmu, instance) =
-            open_and_initialize_mapped(path, "controller", assignments, mapping, echo_log)?;
+        let (fmu, instance) = open_and_initialize_mapped(
+            path,
+            "controller",
+            assignments,
+            mapping,
+            &CONNECTED,
+            echo_log,
+        )?;
         let (inputs, input_scale) = resolve_all(&fmu, mapping, INPUTS)?;
         let (outputs, output_scale) = resolve_all(&fmu, mapping, OUTPUTS)?;
         Ok(Controller {

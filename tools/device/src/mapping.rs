@@ -126,8 +126,12 @@ impl NameMapping {
     }
 
     /// Checks every entry against `d` (so a wrong one is refused before the FMU runs, also if
-    /// the device never uses it) and that no two contract names share one FMU variable.
-    pub fn check(&self, d: &ModelDescription) -> Result<()> {
+    /// the device never uses it), that no two contract names share one FMU variable, counting
+    /// the `connected` signals the device reaches by their own names, and that every FMU input
+    /// named as one of `connected` is reached by it: `ankle_angle = "thigh_angle"` alone would
+    /// feed the angle to the FMU's thigh_angle and leave its own `ankle_angle` at its start
+    /// value for the whole run.
+    pub fn check(&self, d: &ModelDescription, connected: &[&str]) -> Result<()> {
         let mut targets: BTreeMap<&str, &str> = BTreeMap::new();
         for (contract_name, (fmu_name, origin)) in &self.entries {
             if let Some(other) = targets.insert(fmu_name, contract_name) {
@@ -137,6 +141,35 @@ impl NameMapping {
                 );
             }
             self.resolve(d, contract_name)?;
+        }
+        for &name in connected {
+            if self.entries.contains_key(name) || d.variable(name).is_none() {
+                continue;
+            }
+            if let Some(other) = targets.get(name) {
+                let origin = &self.entries[*other].1;
+                bail!(
+                    "{origin}: {name:?} is already the FMU variable of {other:?}, and the \
+                     device connects the contract's {name:?} to the FMU variable of that name \
+                     too; map {name} as well (--map {name}=FMU_NAME)"
+                );
+            }
+            targets.insert(name, name);
+        }
+        for &name in connected {
+            let unreached = d
+                .variable(name)
+                .is_some_and(|v| v.causality == Causality::Input && !targets.contains_key(name));
+            if unreached {
+                let by = self.entries.get(name).map_or_else(String::new, |(f, _)| {
+                    format!(" (the contract's {name} goes to {f:?})")
+                });
+                bail!(
+                    "the controller {}'s input {name:?} would stay at its start value for the \
+                     whole run: no contract signal reaches it{by}; map a signal to it",
+                    d.model_name
+                );
+            }
         }
         Ok(())
     }
@@ -306,7 +339,7 @@ mod tests {
             m.resolve(&d, "n_sections").unwrap().scalar_type,
             ScalarType::Integer
         );
-        m.check(&d).unwrap();
+        m.check(&d, &[]).unwrap();
         assert!(
             m.parameter(&d, "Period").unwrap().is_none(),
             "unmapped: the FMU's own name"
@@ -383,10 +416,43 @@ mod tests {
     fn one_fmu_variable_cannot_stand_for_two_names() {
         let d = description(PARTNER);
         let m = mapping(&[("ankle_torque", "Torque"), ("stiffness", "Torque")]);
-        let e = format!("{:#}", m.check(&d).unwrap_err());
+        let e = format!("{:#}", m.check(&d, &[]).unwrap_err());
         assert!(
             e.contains("\"Torque\" is already the FMU variable of"),
             "{e}"
         );
+    }
+
+    /// The contract's own names in an FMU, one remapped onto another (issue 30, class 4).
+    const OWN_NAMES: &str = r#"
+    <ScalarVariable name="ankle_angle" valueReference="1" causality="input" variability="continuous"><Real unit="rad" start="0"/></ScalarVariable>
+    <ScalarVariable name="thigh_angle" valueReference="2" causality="input" variability="continuous"><Real unit="rad" start="0"/></ScalarVariable>
+    <ScalarVariable name="ankle_velocity" valueReference="3" causality="input" variability="continuous"><Real unit="rad/s" start="0"/></ScalarVariable>"#;
+
+    #[test]
+    fn an_input_the_mapping_leaves_unconnected_is_refused() {
+        let d = description(OWN_NAMES);
+        let connected = ["ankle_angle", "ankle_velocity", "thigh_angle"];
+        let m = mapping(&[("ankle_angle", "thigh_angle")]);
+        let e = format!("{:#}", m.check(&d, &connected).unwrap_err());
+        assert!(
+            e.contains("\"thigh_angle\" is already the FMU variable of"),
+            "{e}"
+        );
+        let e = format!(
+            "{:#}",
+            m.check(&d, &["ankle_angle", "ankle_velocity"]).unwrap_err()
+        );
+        assert!(
+            e.contains("input \"ankle_angle\" would stay at its start value"),
+            "{e}"
+        );
+        // Swapped both ways, every input is reached once.
+        let swapped = mapping(&[
+            ("ankle_angle", "thigh_angle"),
+            ("thigh_angle", "ankle_angle"),
+        ]);
+        swapped.check(&d, &connected).unwrap();
+        mapping(&[]).check(&d, &connected).unwrap();
     }
 }
