@@ -57,6 +57,10 @@ pub enum StorageError {
     TimeOrder { line: usize, time: f64 },
     #[error("missing column `{column}` (columns: {labels})")]
     MissingColumn { column: String, labels: String },
+    #[error("line {line}: inDegrees={value:?}: expected yes or no")]
+    InDegrees { line: usize, value: String },
+    #[error("line {line}: the column `{column}` appears twice")]
+    DuplicateColumn { line: usize, column: String },
 }
 
 impl Storage {
@@ -86,17 +90,34 @@ impl Storage {
             if let Some((key, value)) = line.split_once('=')
                 && key.trim().eq_ignore_ascii_case("inDegrees")
             {
-                in_degrees = value.trim().eq_ignore_ascii_case("yes");
+                // Anything else would silently read degrees as radians (or back).
+                in_degrees = match value.trim().to_ascii_lowercase().as_str() {
+                    "yes" => true,
+                    "no" => false,
+                    _ => {
+                        return Err(StorageError::InDegrees {
+                            line: i + 1,
+                            value: value.trim().to_owned(),
+                        });
+                    }
+                };
             }
         }
         if !closed {
             return Err(StorageError::NoHeaderEnd);
         }
-        let (_, label_line) = lines
+        let (label_index, label_line) = lines
             .by_ref()
             .find(|(_, l)| !l.trim().is_empty())
             .ok_or(StorageError::NoLabels)?;
         let labels = split_labels(label_line);
+        // A reader picks one of two same-named columns: which one is not the user's choice.
+        if let Some(k) = (1..labels.len()).find(|&k| labels[..k].contains(&labels[k])) {
+            return Err(StorageError::DuplicateColumn {
+                line: label_index + 1,
+                column: labels[k].clone(),
+            });
+        }
         if !labels[0].eq_ignore_ascii_case("time") {
             return Err(StorageError::NoTime(labels[0].clone()));
         }
@@ -220,6 +241,22 @@ mod tests {
              0.00000000\t      1.5\t     -2.0\n\
              0.01000000\t      2.5\t     -3.0\n\
              0.02000000\t      3.5\t     -4.0\n";
+
+    #[test]
+    fn a_garbage_in_degrees_and_a_twice_named_column_are_refused_by_line() {
+        let garbage = OPENSIM_4.replace("inDegrees=yes", "inDegrees=maybe");
+        assert_eq!(
+            Storage::parse(&garbage).unwrap_err().to_string(),
+            "line 5: inDegrees=\"maybe\": expected yes or no"
+        );
+        let no = Storage::parse(&OPENSIM_4.replace("inDegrees=yes", "inDegrees=No")).unwrap();
+        assert!(!no.in_degrees);
+        let twice = OPENSIM_4.replace("knee_angle_r\n", "ankle_angle_r\n");
+        assert_eq!(
+            Storage::parse(&twice).unwrap_err().to_string(),
+            "line 11: the column `ankle_angle_r` appears twice"
+        );
+    }
 
     #[test]
     fn reads_what_opensim_4_writes() {
