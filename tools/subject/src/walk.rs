@@ -105,11 +105,12 @@ pub const SETTLING_STRIDES: usize = 2;
 /// of the warm-up's prosthetic strides after the first [`SETTLING_STRIDES`] (heel strike to
 /// heel strike: the plant's `gait_phase` wraps at `time`), `None` if it has none.
 pub fn synchronised_stride(time: &[f64], phase: &[f64]) -> Option<f64> {
-    let strikes: Vec<f64> = phase
-        .windows(2)
-        .zip(&time[1..])
-        .filter(|(w, _)| w[1] < w[0] - 0.5)
-        .map(|(_, &t)| t)
+    // legsim-gait's wraps, as the demo's analysis cuts strides; its first entry is the
+    // record's start, not a strike.
+    let strikes: Vec<f64> = legsim_gait::heel_strikes(phase)
+        .into_iter()
+        .skip(1)
+        .map(|i| time[i])
         .collect();
     let durations: Vec<f64> = strikes.windows(2).map(|w| w[1] - w[0]).collect();
     let used = durations.get(SETTLING_STRIDES..)?;
