@@ -210,7 +210,7 @@ fn loop_body<W: Write>(
     Ok(None)
 }
 
-/// The last row, at the time an FMU ended the run.
+/// The last row, at the time an FMU ended the run (both loops).
 fn record_end<W: Write>(
     plan: &mut Plan,
     instances: &mut [Instance],

@@ -19,8 +19,8 @@ use legsim_import::{ModelDescription, SavedState};
 use super::buffers::Kind;
 use super::members::Member;
 use super::progress::Progress;
-use super::stages::{Link, Stage, couple, link_name, read_outputs};
-use super::{Ended, Plan, ended_by};
+use super::stages::{Link, Stage, couple, link_name};
+use super::{Ended, Plan, ended_by, record_end};
 use crate::recorder::Recorder;
 use legsim_import::component::Instance;
 
@@ -227,8 +227,7 @@ impl StepControl {
             crate::interrupt::check()?;
             self.macro_step(plan, instances, n)?;
             if let Some(ended) = ended_by(instances) {
-                plan.recording.read(instances)?;
-                recorder.row_cells(ended.time, plan.recording.values(&plan.stages))?;
+                record_end(plan, instances, recorder, &ended)?;
                 return Ok(Some(ended));
             }
             progress.update(n);
@@ -326,8 +325,8 @@ impl StepControl {
         }
         self.stepped = instances.len();
         if ended_by(instances).is_some() {
-            // The last row's reads; an instance that ended takes no more sets.
-            read_outputs(&mut plan.stages, instances)?;
+            // No coupling: an instance that ended takes no more sets (the run's last row reads
+            // the outputs, `record_end`).
             return Ok(None);
         }
         // The coupling the next step needs anyway; its reads are the outputs at t + h.
