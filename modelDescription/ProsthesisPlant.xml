@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ProsthesisPlant" guid="{dc711513-f4fb-8cd5-bc99-4f759aae113a}" description="Planar powered transfemoral prosthesis (Open-Source Leg ankle drive with its speed-torque envelope and range-of-motion stops, PD-controlled knee) on a treadmill, residual limb prescribed from a normative stride or walking under the subject&apos;s hip impedance (residual_limb), gait2d foot contact, seeded human variability" author="legsim contributors" version="0.6.0" copyright="legsim contributors" license="MIT OR Apache-2.0" generationTool="legsim-fmi2 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ProsthesisPlant" guid="{02d8b86d-8fd1-89a3-9b83-db54279f6031}" description="Planar powered transfemoral prosthesis (Open-Source Leg ankle drive with its speed-torque envelope and range-of-motion stops, PD-controlled knee) on a treadmill, residual limb prescribed from a normative stride or walking under the subject&apos;s hip impedance (residual_limb), gait2d foot contact, seeded human variability" author="legsim contributors" version="0.7.0" copyright="legsim contributors" license="MIT OR Apache-2.0" generationTool="legsim-fmi2 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ProsthesisPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="N.m">
@@ -250,7 +250,7 @@
     <ScalarVariable name="thigh_reference" valueReference="61" description="reference thigh angle of the subject&apos;s hip drive (the prescribed angle with residual_limb = 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
-    <ScalarVariable name="hip_torque" valueReference="62" description="subject&apos;s hip torque on the thigh, counter-clockwise (flexion) positive: learned feedforward plus hip impedance (0 with residual_limb = 0)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="hip_torque" valueReference="62" description="subject&apos;s hip torque on the thigh, counter-clockwise (flexion) positive: learned feedforward plus hip impedance with residual_limb = 1, the residual thigh&apos;s muscles and soft limit with subject = 2 (0 with residual_limb = 0)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="hip_x" valueReference="63" description="hip position along the walking direction (0 with residual_limb = 0)" causality="output" variability="continuous" initial="calculated">
@@ -478,6 +478,21 @@
     <ScalarVariable name="gain_belt_velocity" valueReference="137" description="a reflex or supraspinal gain of the neuromuscular subject (subject = 2; neuromuscular-subject&apos;s README names each); start: the committed amputee gains, found with an ideal biological ankle" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.041650731935386286" min="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="intact_heel_force" valueReference="138" description="vertical contact force at the intact foot&apos;s heel point (subject = 2; 0 otherwise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="intact_ball_force" valueReference="139" description="vertical contact force at the intact foot&apos;s ball point (subject = 2; 0 otherwise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="intact_hip_torque" valueReference="140" description="the intact hip&apos;s muscle and soft-limit torque on the thigh, flexion positive (subject = 2; 0 otherwise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="intact_knee_torque" valueReference="141" description="the intact knee&apos;s muscle and soft-limit torque on the shank, flexion positive (subject = 2; 0 otherwise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="intact_ankle_torque" valueReference="142" description="the intact ankle&apos;s muscle and soft-limit torque on the foot, plantarflexor positive as applied_torque (subject = 2; 0 otherwise)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -537,6 +552,11 @@
       <Unknown index="108" dependencies=""/>
       <Unknown index="109" dependencies=""/>
       <Unknown index="110" dependencies=""/>
+      <Unknown index="139" dependencies=""/>
+      <Unknown index="140" dependencies=""/>
+      <Unknown index="141" dependencies=""/>
+      <Unknown index="142" dependencies=""/>
+      <Unknown index="143" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
@@ -595,6 +615,11 @@
       <Unknown index="108" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
       <Unknown index="109" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
       <Unknown index="110" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="139" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="140" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="141" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="142" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
+      <Unknown index="143" dependencies="26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 66 67 68 69 70 71 72 73 74 75 76 77 78 79 89 90 92 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 132 133 134 135 136 137 138"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

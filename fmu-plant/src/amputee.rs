@@ -295,7 +295,6 @@ impl Amputee {
         let forces = w.point_forces()[Side::Right as usize];
         let applied = ankle.drive.torque + ankle.friction.0;
         let thigh = Segment::Thigh(Side::Right);
-        let (_, unit_torques) = w.unit_forces_and_torques();
         Snapshot {
             phase: self.phase(),
             ankle_angle: q[a],
@@ -326,7 +325,7 @@ impl Amputee {
             motor_voltage: physics.actuator.motor.voltage(ankle.drive.torque, u[a]),
             drive_limited: ankle.drive.limited,
             thigh_reference: 0.0,
-            hip_torque: unit_torques[Side::Right as usize][Joint::Hip as usize],
+            hip_torque: w.joint_torques()[Side::Right as usize][Joint::Hip as usize],
             hip_x: q[X],
             handrail_force: 0.0,
         }

@@ -361,8 +361,6 @@ impl Plant {
     }
 }
 
-/// The activation of unit `M` (in `Muscle` order) on side `S` (in `Side` order), 0 without the
-/// neuromuscular subject.
 /// The neuromuscular subject's gain `I` ([`Gains::NAMES`]); the committed amputee gains until
 /// one is set.
 fn gain<const I: usize>(m: &Plant) -> f64 {
@@ -417,6 +415,8 @@ fn gain_parameters(first: u32) -> Vec<(u32, Variable<Plant>)> {
         .collect()
 }
 
+/// The activation of unit `M` (in `Muscle` order) on side `S` (in `Side` order), 0 without the
+/// neuromuscular subject.
 fn activation<const S: usize, const M: usize>(m: &Plant) -> f64 {
     m.subject_output(|w| w.muscles()[S][M].activation)
 }
@@ -607,7 +607,7 @@ static INFO: LazyLock<ModelInfo<Plant>> = LazyLock::new(|| {
         output("thigh_reference", Some("rad"), |m| m.out.thigh_reference)
             .description("reference thigh angle of the subject's hip drive (the prescribed angle with residual_limb = 0)"),
         output("hip_torque", Some("N.m"), |m| m.out.hip_torque)
-            .description("subject's hip torque on the thigh, counter-clockwise (flexion) positive: learned feedforward plus hip impedance (0 with residual_limb = 0)"),
+            .description("subject's hip torque on the thigh, counter-clockwise (flexion) positive: learned feedforward plus hip impedance with residual_limb = 1, the residual thigh's muscles and soft limit with subject = 2 (0 with residual_limb = 0)"),
         output("hip_x", Some("m"), |m| m.out.hip_x)
             .description("hip position along the walking direction (0 with residual_limb = 0)"),
         output("handrail_force", Some("N"), |m| m.out.handrail_force)
@@ -694,6 +694,20 @@ static INFO: LazyLock<ModelInfo<Plant>> = LazyLock::new(|| {
     placed.extend(WalkerParameters::declared());
     let first_gain = placed.len() as u32;
     placed.extend(gain_parameters(first_gain));
+    // The whole body's loads (0.7.0), after every 0.6.0 variable: what an inverse dynamics of
+    // the whole body needs (the intact foot's contact points) and gives back (its joints).
+    placed.extend(placed_from(placed.len() as u32, [
+        output("intact_heel_force", Some("N"), |m| m.subject_output(|w| w.point_forces()[Side::Left as usize][0][1]))
+            .description("vertical contact force at the intact foot's heel point (subject = 2; 0 otherwise)"),
+        output("intact_ball_force", Some("N"), |m| m.subject_output(|w| w.point_forces()[Side::Left as usize][1][1]))
+            .description("vertical contact force at the intact foot's ball point (subject = 2; 0 otherwise)"),
+        output("intact_hip_torque", Some("N.m"), |m| m.subject_output(|w| w.joint_torques()[Side::Left as usize][Joint::Hip as usize]))
+            .description("the intact hip's muscle and soft-limit torque on the thigh, flexion positive (subject = 2; 0 otherwise)"),
+        output("intact_knee_torque", Some("N.m"), |m| m.subject_output(|w| w.joint_torques()[Side::Left as usize][Joint::Knee as usize]))
+            .description("the intact knee's muscle and soft-limit torque on the shank, flexion positive (subject = 2; 0 otherwise)"),
+        output("intact_ankle_torque", Some("N.m"), |m| m.subject_output(|w| -w.joint_torques()[Side::Left as usize][Joint::Ankle as usize]))
+            .description("the intact ankle's muscle and soft-limit torque on the foot, plantarflexor positive as applied_torque (subject = 2; 0 otherwise)"),
+    ]));
     let variables = in_value_reference_order(placed);
     ModelInfo {
         model_identifier: "ProsthesisPlant",

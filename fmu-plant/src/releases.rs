@@ -42,4 +42,11 @@ pub const RELEASES: &[Released] = &[
         version: "0.6.0",
         guid: "{dc711513-f4fb-8cd5-bc99-4f759aae113a}",
     },
+    // The whole body's loads for an inverse dynamics: the intact foot's heel and ball forces,
+    // the intact joints' torques (and hip_torque the residual hip's with subject = 2), appended
+    // after the 0.6.0 variables.
+    Released {
+        version: "0.7.0",
+        guid: "{02d8b86d-8fd1-89a3-9b83-db54279f6031}",
+    },
 ];

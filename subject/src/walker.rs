@@ -435,6 +435,21 @@ impl Walker {
         (forces, torques)
     }
 
+    /// The body's own torque on each joint now, `[side][hip, knee, ankle]` (positive:
+    /// increasing the coordinate): its units' and its soft limits', what an inverse dynamics of
+    /// the motion returns on the biological joints. The prosthesis's torques are not in it.
+    pub fn joint_torques(&self) -> [[f64; 3]; 2] {
+        let (_, mut torques) = self.unit_forces_and_torques();
+        for side in Side::BOTH {
+            for joint in Joint::ALL {
+                let i = joint.index(side);
+                let limit = self.subject.limits[side as usize][joint as usize];
+                torques[side as usize][joint as usize] += limit.torque(self.q[i], self.u[i]).torque;
+            }
+        }
+        torques
+    }
+
     /// The mean squared activation of the units the body has (the effort measure of Wang et
     /// al. 2012, without their volume weights).
     pub fn mean_squared_activation(&self) -> f64 {

@@ -1,10 +1,12 @@
 //! `stride_<set>.gif` and `stride_phases.png`: the gait you can watch. For every paper set run,
 //! the last complete stride of `results_<set>.csv` as a stick figure of the prosthesis side
-//! (body, socket, thigh, shank, foot on the belt), the ankle torque as the foot's colour and an
-//! arc at the ankle; and one grid of all sets at the same phases of the stride.
+//! (body, socket, thigh, shank, foot on the belt) and, with the neuromuscular amputee
+//! (`subject = 2`), of the whole body (the trunk and the intact leg and foot too, in lighter
+//! grey behind); the ankle torque as the prosthetic foot's colour and an arc at its ankle; and
+//! one grid of all sets at the same phases of the stride.
 //!
 //! The segment positions come from the plant's own kinematics ([`prosthesis_plant::pose`]) with
-//! the chain geometry of the demo's plant (the subject's mass and height, any user
+//! the geometry of the demo's plant (the subject's mass and height, any user
 //! `--param plant.NAME=VALUE`), so the figure shows the points the contact law saw.
 
 use std::f64::consts::PI;
@@ -18,7 +20,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use prosthesis_plant::Plant;
 use prosthesis_plant::dynamics::ChainGeometry;
-use prosthesis_plant::pose::{Configuration, Pose};
+use prosthesis_plant::pose::{BodyPose, Configuration, Pose, Posture};
 
 use super::plot::{colour, font_path, register_font_file};
 use super::{BODY_HEIGHT, BODY_MASS, results_path};
@@ -33,6 +35,18 @@ const POSE_COLUMNS: [&str; 6] = [
     "plant.thigh_angle",
     "plant.knee_angle",
     "plant.ankle_angle",
+];
+/// The whole body's posture outputs (`subject = 2`), in [`Posture`]'s order.
+const POSTURE_COLUMNS: [&str; 9] = [
+    "plant.hip_x",
+    "plant.hip_height",
+    "plant.trunk_pitch",
+    "plant.hip_angle",
+    "plant.knee_angle",
+    "plant.ankle_angle",
+    "plant.intact_hip_angle",
+    "plant.intact_knee_angle",
+    "plant.intact_ankle_angle",
 ];
 const TORQUE: &str = "plant.applied_torque";
 const PHASE: &str = "plant.gait_phase";
@@ -74,8 +88,10 @@ pub struct Sample {
     pub time: f64,
     /// `plant.gait_phase` (0..1).
     pub phase: f64,
-    /// The segment positions of the plant's kinematics at this instant.
+    /// The prosthetic side's positions at this instant.
     pub pose: Pose,
+    /// The whole body's, with the neuromuscular amputee.
+    pub body: Option<BodyPose>,
     /// `plant.applied_torque` (N.m, + plantarflexor on the foot).
     pub torque: f64,
     /// `plant.grf_y` (N) when recorded.
@@ -117,11 +133,11 @@ pub fn write_stride_figures(
         return Ok(None);
     }
     let plant = configured_plant(params)?;
-    let chain = plant.physics().chain();
+    let figure = Figure::of(&plant);
     let mut strides = Vec::with_capacity(sets.len());
     for set in sets {
         let path = results_path(out, set);
-        match load_last_stride(&path, set, &chain) {
+        match load_last_stride(&path, set, &figure) {
             Ok(stride) => strides.push(stride),
             Err(e) if is_missing_column(&e) => {
                 eprintln!("legsim demo: warning: no stride animations: {e:#}");
@@ -182,10 +198,56 @@ pub fn configured_plant(params: &[String]) -> Result<Plant> {
     crate::plant_params::configured_plant("plant", &all)
 }
 
+/// What a stride's figure is posed with: the plant's prosthetic chain, or the neuromuscular
+/// amputee's whole body.
+#[derive(Debug, Clone)]
+pub enum Figure {
+    /// The prosthetic limb (`subject` 0 and 1).
+    Limb(ChainGeometry),
+    /// The whole body (`subject = 2`).
+    WholeBody(neuromuscular_subject::body::Body),
+}
+
+impl Figure {
+    /// The figure of the configured `plant`.
+    pub fn of(plant: &Plant) -> Figure {
+        match plant.amputee() {
+            Some(a) => Figure::WholeBody(a.walker().subject.body),
+            None => Figure::Limb(plant.physics().chain()),
+        }
+    }
+
+    fn columns(&self) -> &'static [&'static str] {
+        match self {
+            Figure::Limb(_) => &POSE_COLUMNS,
+            Figure::WholeBody(_) => &POSTURE_COLUMNS,
+        }
+    }
+
+    /// The prosthetic side's and (whole body) the body's pose from the row's [`Self::columns`]
+    /// values.
+    fn pose(&self, v: &[f64]) -> (Pose, Option<BodyPose>) {
+        match self {
+            Figure::Limb(chain) => (Pose::of(chain, &configuration(v)), None),
+            Figure::WholeBody(body) => {
+                let posture = Posture {
+                    hip_x: v[0],
+                    hip_height: v[1],
+                    trunk_pitch: v[2],
+                    legs: [[v[3], v[4], v[5]], [v[6], v[7], v[8]]],
+                };
+                let whole = BodyPose::of(body, &posture);
+                (whole.prosthetic(), Some(whole))
+            }
+        }
+    }
+}
+
 /// The last complete stride of the results file at `path`.
-pub fn load_last_stride(path: &Path, set: &str, chain: &ChainGeometry) -> Result<Stride> {
+pub fn load_last_stride(path: &Path, set: &str, figure: &Figure) -> Result<Stride> {
     let table = Table::read_csv(path)?;
-    stride_of(&table, set, chain).with_context(|| format!("stride animation of {}", path.display()))
+    stride_of(&table, set, figure)
+        .with_context(|| format!("stride animation of {}", path.display()))
 }
 
 fn column<'a>(table: &'a Table, name: &str) -> Result<&'a [f64]> {
@@ -195,12 +257,13 @@ fn column<'a>(table: &'a Table, name: &str) -> Result<&'a [f64]> {
 }
 
 /// The last complete stride of `table` (strides delimited by the wraps of the gait phase, as
-/// the gait-cycle analysis segments them), posed with `chain`.
-pub fn stride_of(table: &Table, set: &str, chain: &ChainGeometry) -> Result<Stride> {
+/// the gait-cycle analysis segments them), posed as `figure`.
+pub fn stride_of(table: &Table, set: &str, figure: &Figure) -> Result<Stride> {
     let time = column(table, "time")?;
     let phase = column(table, PHASE)?;
     let torque = column(table, TORQUE)?;
-    let pose_columns = POSE_COLUMNS
+    let pose_columns = figure
+        .columns()
         .iter()
         .map(|name| column(table, name))
         .collect::<Result<Vec<_>>>()?;
@@ -213,10 +276,12 @@ pub fn stride_of(table: &Table, set: &str, chain: &ChainGeometry) -> Result<Stri
     let samples = (last.start..last.end)
         .map(|row| {
             let values: Vec<f64> = pose_columns.iter().map(|c| c[row]).collect();
+            let (pose, body) = figure.pose(&values);
             Sample {
                 time: time[row] - start_time,
                 phase: phase[row],
-                pose: Pose::of(chain, &configuration(&values)),
+                pose,
+                body,
                 torque: torque[row],
                 grf_y: grf_y.map(|g| g[row]),
             }
@@ -248,9 +313,7 @@ fn check_finite(samples: &[Sample], duration: f64) -> Result<()> {
         bail!("the stride's duration {duration} s is not positive");
     }
     for s in samples {
-        let p = &s.pose;
-        let points = [p.body, p.hip, p.knee, p.ankle, p.heel, p.toe];
-        if !(points.iter().flatten().all(|v| v.is_finite()) && s.torque.is_finite()) {
+        if !(points(s).iter().flatten().all(|v| v.is_finite()) && s.torque.is_finite()) {
             bail!(
                 "a pose or the torque is not finite {:.3} s into the stride",
                 s.time
@@ -260,10 +323,21 @@ fn check_finite(samples: &[Sample], duration: f64) -> Result<()> {
     Ok(())
 }
 
-fn points(pose: &Pose) -> [[f64; 2]; 6] {
-    [
-        pose.body, pose.hip, pose.knee, pose.ankle, pose.heel, pose.toe,
-    ]
+/// Every point a sample draws.
+fn points(s: &Sample) -> Vec<[f64; 2]> {
+    let p = &s.pose;
+    let mut all = vec![p.body, p.hip, p.knee, p.ankle, p.heel, p.toe];
+    if let Some(b) = &s.body {
+        let intact = &b.legs[1];
+        all.extend([
+            b.trunk_top,
+            intact.knee,
+            intact.ankle,
+            intact.heel,
+            intact.toe,
+        ]);
+    }
+    all
 }
 
 /// One window for every frame of every set: all points, the belt, a margin for the arc.
@@ -271,7 +345,7 @@ fn view_of(strides: &[Stride], belt_speed: f64) -> View {
     let (mut x, mut y) = ((f64::INFINITY, f64::NEG_INFINITY), (0.0f64, 0.0f64));
     let mut torque_scale = 1.0f64;
     for s in strides.iter().flat_map(|s| &s.samples) {
-        for [px, py] in points(&s.pose) {
+        for [px, py] in points(s) {
             x = (x.0.min(px), x.1.max(px));
             y = (y.0.min(py), y.1.max(py));
         }
@@ -423,8 +497,13 @@ fn draw_frame<DB: DrawingBackend>(
     );
     text(&caption, &first, (12, 8), 22)?;
     let third = format!(
-        "full colour at {:.0} N.m; thin line: the toe's path over the stride",
-        view.torque_scale
+        "full colour at {:.0} N.m; thin line: the toe's path over the stride{}",
+        view.torque_scale,
+        if sample.body.is_some() {
+            "; light grey: trunk, intact leg"
+        } else {
+            ""
+        }
     );
     text(&caption, &second, (12, 38), 15)?;
     text(&caption, &third, (12, 60), 13)?;
@@ -521,6 +600,9 @@ fn draw_figure<DB: DrawingBackend>(
     let area = chart.plotting_area();
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
     draw_belt(chart, sample, view)?;
+    if let Some(body) = &sample.body {
+        draw_intact_side(chart, body)?;
+    }
     let p = &sample.pose;
     let t = (p.hip, p.knee, p.ankle);
     let grey = RGBColor(90, 90, 90);
@@ -556,6 +638,55 @@ fn draw_figure<DB: DrawingBackend>(
             .map_err(e)?;
     }
     Ok(())
+}
+
+/// The trunk and the intact leg and foot, lighter than the prosthetic side and behind it.
+fn draw_intact_side<DB: DrawingBackend>(chart: &Chart<'_, DB>, body: &BodyPose) -> Result<()> {
+    let area = chart.plotting_area();
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e:?}");
+    let light = RGBColor(150, 150, 150);
+    let leg = &body.legs[1];
+    area.draw(&PathElement::new(
+        vec![tuple(body.hip), tuple(leg.knee), tuple(leg.ankle)],
+        light.stroke_width(6),
+    ))
+    .map_err(e)?;
+    // The intact ankle sits on its sole line (GH2010), so the foot is its sole: a polygon of
+    // three points on a line is degenerate, and plotters fills it with stray lines.
+    area.draw(&PathElement::new(
+        vec![tuple(leg.heel), tuple(leg.toe)],
+        light.stroke_width(5),
+    ))
+    .map_err(e)?;
+    area.draw(&PathElement::new(
+        vec![tuple(body.hip), tuple(body.trunk_top)],
+        RGBColor(90, 90, 90).stroke_width(10),
+    ))
+    .map_err(e)?;
+    for (point, radius) in [(leg.knee, 5), (leg.ankle, 5)] {
+        area.draw(&Circle::new(tuple(point), radius, WHITE.filled()))
+            .map_err(e)?;
+        area.draw(&Circle::new(tuple(point), radius, light.stroke_width(2)))
+            .map_err(e)?;
+    }
+    let head = 0.1;
+    area.draw(&Circle::new(
+        tuple(body.trunk_top),
+        // A head of 0.1 m radius in pixels of this chart.
+        pixels_of(chart, head),
+        RGBColor(90, 90, 90).stroke_width(3),
+    ))
+    .map_err(e)?;
+    Ok(())
+}
+
+/// `metres` in pixels along x on `chart` (equal aspect: the same along y).
+fn pixels_of<DB: DrawingBackend>(chart: &Chart<'_, DB>, metres: f64) -> i32 {
+    let range = chart.plotting_area().get_x_range();
+    let width = f64::from(chart.plotting_area().dim_in_pixel().0.max(1));
+    (metres / (range.end - range.start) * width)
+        .round()
+        .max(1.0) as i32
 }
 
 fn tuple(p: [f64; 2]) -> (f64, f64) {
@@ -677,9 +808,17 @@ fn write_phase_grid(path: &Path, strides: &[Stride], view: &View) -> Result<()> 
 fn draw_phase_grid(root: &Area, strides: &[Stride], view: &View) -> Result<()> {
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
     let (rest, footer) = root.split_vertically(root.dim_in_pixel().1 - GRID_FOOTER);
+    let intact = if strides
+        .iter()
+        .any(|s| s.samples.iter().any(|x| x.body.is_some()))
+    {
+        " Light grey: the trunk and the intact leg."
+    } else {
+        ""
+    };
     let legend = format!(
         "Lab metres, belt at y = 0. Foot and arc: ankle torque, red plantarflexor, blue \
-         dorsiflexor, full colour at {:.0} N.m. Thin line: the toe's path over the stride.",
+         dorsiflexor, full colour at {:.0} N.m. Thin line: the toe's path over the stride.{intact}",
         view.torque_scale
     );
     text(&footer, &legend, (12, 8), 16)?;
@@ -736,6 +875,13 @@ mod tests {
         let period = 1.0;
         let mut header = vec!["time", PHASE, TORQUE, GRF_Y];
         header.extend(POSE_COLUMNS);
+        // The whole body's own columns (hip_x, hip_height, knee and ankle are shared).
+        header.extend([
+            "plant.trunk_pitch",
+            "plant.hip_angle",
+            "plant.intact_hip_angle",
+        ]);
+        header.extend(["plant.intact_knee_angle", "plant.intact_ankle_angle"]);
         let keep: Vec<bool> = header.iter().map(|h| Some(*h) != omit).collect();
         let mut csv = csv::Writer::from_path(path).unwrap();
         let kept = |row: Vec<String>| {
@@ -768,6 +914,11 @@ mod tests {
                 thigh,
                 knee,
                 ankle,
+                0.1,
+                thigh - PI / 2.0 + 0.1,
+                -(thigh - PI / 2.0) + 0.1,
+                0.1,
+                0.0,
             ];
             csv.write_record(kept(values.iter().map(|v| v.to_string()).collect()))
                 .unwrap();
@@ -828,12 +979,35 @@ mod tests {
     }
 
     #[test]
+    fn the_amputee_is_drawn_whole() {
+        // subject = 2: the prosthetic side posed by the body's own kinematics, with the trunk and
+        // the intact leg; and the figures are drawn.
+        let dir = tempfile::tempdir().unwrap();
+        let path = results_path(dir.path(), "A");
+        synthetic_csv(&path, 3, None);
+        let params = vec!["plant.subject=2".to_owned()];
+        let figure = Figure::of(&configured_plant(&params).unwrap());
+        assert!(matches!(figure, Figure::WholeBody(_)));
+        let stride = load_last_stride(&path, "A", &figure).unwrap();
+        for s in &stride.samples {
+            let body = s.body.expect("the whole body");
+            assert_eq!(s.pose.hip, body.hip);
+            assert!(body.trunk_top[1] > body.hip[1] + 0.4);
+            assert!(body.legs[1].ankle[1] < body.legs[1].knee[1]);
+        }
+        if have_font() {
+            write_stride_figures(dir.path(), &["A".to_owned()], &params).unwrap();
+            assert!(dir.path().join("stride_A.gif").exists());
+        }
+    }
+
+    #[test]
     fn the_last_complete_stride_is_the_one_drawn() {
         let dir = tempfile::tempdir().unwrap();
         let path = results_path(dir.path(), "A");
         synthetic_csv(&path, 3, None);
-        let chain = configured_plant(&[]).unwrap().physics().chain();
-        let stride = load_last_stride(&path, "A", &chain).unwrap();
+        let figure = Figure::of(&configured_plant(&[]).unwrap());
+        let stride = load_last_stride(&path, "A", &figure).unwrap();
         assert_eq!(stride.samples.len(), 100);
         assert!((stride.duration - 1.0).abs() < 1e-9);
         assert!(stride.samples[0].phase < 0.02);
@@ -849,8 +1023,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = results_path(dir.path(), "A");
         synthetic_csv(&path, 2, Some("plant.knee_angle"));
-        let chain = configured_plant(&[]).unwrap().physics().chain();
-        let err = load_last_stride(&path, "A", &chain).unwrap_err();
+        let figure = Figure::of(&configured_plant(&[]).unwrap());
+        let err = load_last_stride(&path, "A", &figure).unwrap_err();
         let text = format!("{err:#}");
         assert!(text.contains("plant.knee_angle"), "{text}");
         assert!(text.contains("results_A.csv"), "{text}");

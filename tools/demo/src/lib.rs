@@ -462,7 +462,7 @@ fn export_opensim<'a>(
     let dir = options.out.join("opensim");
     for set in sets {
         let results = results_path(&options.out, set);
-        if let Some(column) = opensim::missing_output(&results)? {
+        if let Some(column) = opensim::missing_output(&results, &params)? {
             eprintln!(
                 "legsim demo: warning: no OpenSim export: {} has no column `{column}`",
                 results.display()

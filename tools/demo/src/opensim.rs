@@ -1,23 +1,25 @@
 //! OpenSim files of a run: the plant as a model (`.osim`), its motion (`_motion.mot`) and its
-//! ground reaction as external loads on the foot (`_grf.mot` with `_grf.xml`), written from a
-//! results CSV by `legsim run --opensim DIR` and the demo (prosthesis_plant::opensim has the
-//! model, its coordinates and the loads).
+//! ground reaction as external loads on the feet (`_grf.mot` with `_grf.xml`), written from a
+//! results CSV by `legsim run --opensim DIR` and the demo. The model is the run's plant's:
+//! the prosthetic limb (`subject` 0 and 1; `prosthesis_plant::opensim::limb`) or the whole body
+//! of the neuromuscular amputee (`subject = 2`; `prosthesis_plant::opensim::whole_body`).
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use legsim_estimate::storage::Storage;
 use legsim_gait::{Columns as _, Table};
-use prosthesis_plant::opensim as osim;
+use neuromuscular_subject::body::Body as Segments;
+use prosthesis_plant::opensim::{self as osim, whole_body};
 use prosthesis_plant::pose::Configuration;
 use prosthesis_plant::system::Physics;
 
-/// The plant outputs the export reads from the results. The heel's vertical force is the
+/// The plant outputs the limb's export reads from the results. The heel's vertical force is the
 /// contact's, `grf_y - toe_force`, not `heel_force`: that is the load cell's reading, with its
 /// noise when `variability = 1` (down to -6 N in swing; on the demo's run of set A the
 /// inverse-dynamics check's RMS falls from 0.196 to 0.140 N.m with the contact's, as issue 29
 /// measured; tests/python/test_opensim.py's run, without the noise, 0.117 N.m).
-const COLUMNS: [&str; 9] = [
+const LIMB_COLUMNS: [&str; 9] = [
     "hip_x",
     "hip_height",
     "socket_compression",
@@ -29,6 +31,52 @@ const COLUMNS: [&str; 9] = [
     "grf_x",
 ];
 
+/// The plant outputs the whole body's export reads: the posture
+/// ([`whole_body::Posture`]'s order), then the feet's loads (the prosthetic heel's as the
+/// limb's).
+const BODY_COLUMNS: [&str; 15] = [
+    "hip_x",
+    "hip_height",
+    "trunk_pitch",
+    "hip_angle",
+    "knee_angle",
+    "ankle_angle",
+    "intact_hip_angle",
+    "intact_knee_angle",
+    "intact_ankle_angle",
+    "grf_y",
+    "toe_force",
+    "grf_x",
+    "intact_heel_force",
+    "intact_ball_force",
+    "intact_grf_x",
+];
+
+/// The model a run's plant is exported as.
+enum Exported {
+    /// The prosthetic limb of the plant configured as this.
+    Limb(Box<Physics>),
+    /// The neuromuscular amputee's whole body.
+    WholeBody(Box<Segments>),
+}
+
+impl Exported {
+    fn of(instance: &str, params: &[String]) -> Result<Exported> {
+        let plant = crate::plant_params::configured_plant(instance, params)?;
+        Ok(match plant.amputee() {
+            Some(a) => Exported::WholeBody(Box::new(a.walker().subject.body)),
+            None => Exported::Limb(Box::new(*plant.physics())),
+        })
+    }
+
+    fn columns(&self) -> &'static [&'static str] {
+        match self {
+            Exported::Limb(_) => &LIMB_COLUMNS,
+            Exported::WholeBody(_) => &BODY_COLUMNS,
+        }
+    }
+}
+
 /// The files one export wrote.
 #[derive(Debug, Clone)]
 pub struct Written {
@@ -38,7 +86,7 @@ pub struct Written {
     pub motion: PathBuf,
     /// The ground reaction over time, `STEM_grf.mot`.
     pub loads: PathBuf,
-    /// The external loads that apply it to the foot, `STEM_grf.xml`.
+    /// The external loads that apply it to the feet, `STEM_grf.xml`.
     pub loads_description: PathBuf,
 }
 
@@ -67,46 +115,57 @@ impl Written {
 /// Writes `DIR/STEM.osim`, `STEM_motion.mot`, `STEM_grf.mot` and `STEM_grf.xml` from the
 /// results CSV `results`. The plant instance is the one whose outputs the CSV holds
 /// (`INSTANCE.socket_compression`); `params` are the run's `INSTANCE.NAME=VALUE` overrides, of
-/// which the plant's configure the model (body mass and height, segment overrides).
+/// which the plant's configure the model (the subject, body mass and height, segment
+/// overrides).
 pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> Result<Written> {
     let table = Table::read_csv(results)?;
     let instance = plant_instance(&table)
         .with_context(|| format!("{}: no plant outputs to export", results.display()))?;
-    let plant = crate::plant_params::configured_plant(&instance, params)?;
-    let physics = *plant.physics();
+    let exported = Exported::of(&instance, params)?;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let written = Written::in_dir(dir, stem);
-    let columns = read_columns(&table, &instance, results)?;
+    let columns = read_columns(&table, &instance, exported.columns(), results)?;
     let loads_name = written
         .loads
         .file_name()
         .and_then(|n| n.to_str())
         .context("external-loads file name")?
         .to_owned();
-    write(
-        &written.model,
-        &osim::model_xml(&physics, &format!("legsim_{stem}")),
-    )?;
-    write(&written.motion, &motion(&columns).to_text())?;
-    write(&written.loads, &loads(&columns, &physics).to_text())?;
-    write(
-        &written.loads_description,
-        &osim::external_loads_xml(&loads_name),
-    )?;
+    let name = format!("legsim_{stem}");
+    let (model, motion, loads, description) = match &exported {
+        Exported::Limb(physics) => (
+            osim::model_xml(physics, &name),
+            limb_motion(&columns),
+            limb_loads(&columns, physics),
+            osim::external_loads_xml(&loads_name),
+        ),
+        Exported::WholeBody(body) => (
+            whole_body::model_xml(body, &name),
+            body_motion(&columns),
+            body_loads(&columns, body),
+            whole_body::external_loads_xml(&loads_name),
+        ),
+    };
+    write(&written.model, &model)?;
+    write(&written.motion, &motion.to_text())?;
+    write(&written.loads, &loads.to_text())?;
+    write(&written.loads_description, &description)?;
     Ok(written)
 }
 
-/// The first plant output the export needs that the results file `results` lacks (its header
-/// read only), `None` if it has them all: the demo skips the export of results without them
-/// (a foreign or older CSV with `--from-csv`), as it skips their animations.
-pub fn missing_output(results: &Path) -> Result<Option<String>> {
+/// The first plant output the export of a run with `params` needs that the results file
+/// `results` lacks (its header read only), `None` if it has them all: the demo skips the export
+/// of results without them (a foreign or older CSV with `--from-csv`), as it skips their
+/// animations.
+pub fn missing_output(results: &Path, params: &[String]) -> Result<Option<String>> {
     let mut reader = csv::Reader::from_path(results)
         .with_context(|| format!("cannot open {}", results.display()))?;
     let header: Vec<String> = reader.headers()?.iter().map(str::to_owned).collect();
     let Some(instance) = plant_instances(&header).next() else {
         return Ok(Some("INSTANCE.socket_compression".into()));
     };
-    Ok(COLUMNS
+    Ok(Exported::of(instance, params)?
+        .columns()
         .iter()
         .map(|c| format!("{instance}.{c}"))
         .find(|c| !header.contains(c)))
@@ -133,20 +192,43 @@ fn plant_instance(table: &Table) -> Result<String> {
     }
 }
 
-/// The recorded columns the export needs, `time` first, in [`COLUMNS`] order.
+/// The recorded columns the export needs, `time` first, in the model's column order.
 struct Columns<'a> {
     time: &'a [f64],
     values: Vec<&'a [f64]>,
 }
 
-fn read_columns<'a>(table: &'a Table, instance: &str, results: &Path) -> Result<Columns<'a>> {
+fn read_columns<'a>(
+    table: &'a Table,
+    instance: &str,
+    names: &[&str],
+    results: &Path,
+) -> Result<Columns<'a>> {
     let time = table.require("time")?;
-    let values = COLUMNS
+    let values = names
         .iter()
         .map(|c| table.require(&format!("{instance}.{c}")))
         .collect::<Result<Vec<_>>>()
         .with_context(|| format!("{}: the OpenSim export needs it", results.display()))?;
     Ok(Columns { time, values })
+}
+
+/// A storage of `labels` (after `time`) with a row per sample from `row`.
+fn storage<I: IntoIterator<Item = f64>>(
+    name: &str,
+    in_degrees: bool,
+    labels: impl IntoIterator<Item = String>,
+    c: &Columns,
+    row: impl Fn(usize) -> I,
+) -> Storage {
+    Storage {
+        name: name.into(),
+        in_degrees,
+        labels: std::iter::once("time".to_owned()).chain(labels).collect(),
+        rows: (0..c.time.len())
+            .map(|i| std::iter::once(c.time[i]).chain(row(i)).collect())
+            .collect(),
+    }
 }
 
 fn configuration(c: &Columns, row: usize) -> Configuration {
@@ -160,46 +242,63 @@ fn configuration(c: &Columns, row: usize) -> Configuration {
     }
 }
 
-/// The coordinates over time, rotations in degrees (`inDegrees=yes`).
-fn motion(c: &Columns) -> Storage {
-    Storage {
-        name: "Coordinates".into(),
-        in_degrees: true,
-        labels: std::iter::once("time")
-            .chain(osim::COORDINATES)
-            .map(str::to_owned)
-            .collect(),
-        rows: (0..c.time.len())
-            .map(|i| {
-                std::iter::once(c.time[i])
-                    .chain(osim::coordinates(&configuration(c, i)))
-                    .collect()
-            })
-            .collect(),
-    }
+/// The limb's coordinates over time, rotations in degrees (`inDegrees=yes`).
+fn limb_motion(c: &Columns) -> Storage {
+    let labels = osim::COORDINATES.map(str::to_owned);
+    storage("Coordinates", true, labels, c, |i| {
+        osim::coordinates(&configuration(c, i))
+    })
 }
 
 /// The ground reaction on the foot's heel and toe points over time.
-fn loads(c: &Columns, physics: &Physics) -> Storage {
-    Storage {
-        name: "ground_reaction".into(),
-        in_degrees: false,
-        labels: std::iter::once("time".to_owned())
-            .chain(osim::ground_reaction_labels())
-            .collect(),
-        rows: (0..c.time.len())
-            .map(|i| {
-                std::iter::once(c.time[i])
-                    .chain(osim::ground_reaction(
-                        physics,
-                        c.values[6][i] - c.values[7][i],
-                        c.values[7][i],
-                        c.values[8][i],
-                    ))
-                    .collect()
-            })
-            .collect(),
+fn limb_loads(c: &Columns, physics: &Physics) -> Storage {
+    storage(
+        "ground_reaction",
+        false,
+        osim::ground_reaction_labels(),
+        c,
+        |i| {
+            let v = |k: usize| c.values[k][i];
+            osim::ground_reaction(physics, v(6) - v(7), v(7), v(8))
+        },
+    )
+}
+
+fn posture(c: &Columns, row: usize) -> whole_body::Posture {
+    let v = |k: usize| c.values[k][row];
+    whole_body::Posture {
+        hip_x: v(0),
+        hip_height: v(1),
+        trunk_pitch: v(2),
+        legs: [[v(3), v(4), v(5)], [v(6), v(7), v(8)]],
     }
+}
+
+/// The whole body's coordinates over time, rotations in degrees (`inDegrees=yes`).
+fn body_motion(c: &Columns) -> Storage {
+    let labels = whole_body::COORDINATES.map(str::to_owned);
+    storage("Coordinates", true, labels, c, |i| {
+        whole_body::coordinates(&posture(c, i))
+    })
+}
+
+/// The ground reaction on both feet's contact points over time.
+fn body_loads(c: &Columns, body: &Segments) -> Storage {
+    let labels = whole_body::ground_reaction_labels();
+    storage("ground_reaction", false, labels, c, |i| {
+        let v = |k: usize| c.values[k][i];
+        let feet = [
+            whole_body::FootLoad {
+                vertical: [v(9) - v(10), v(10)],
+                horizontal: v(11),
+            },
+            whole_body::FootLoad {
+                vertical: [v(12), v(13)],
+                horizontal: v(14),
+            },
+        ];
+        whole_body::ground_reaction(body, feet)
+    })
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
@@ -212,7 +311,7 @@ mod tests {
 
     fn results_csv(dir: &Path) -> PathBuf {
         let mut text = String::from("time");
-        for c in COLUMNS {
+        for c in LIMB_COLUMNS {
             text.push_str(&format!(",plant.{c}"));
         }
         text.push_str(",controller.ankle_torque\n");
@@ -255,13 +354,50 @@ mod tests {
     }
 
     #[test]
+    fn the_amputee_is_exported_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut text = String::from("time");
+        for c in BODY_COLUMNS.iter().chain(["socket_compression"].iter()) {
+            text.push_str(&format!(",plant.{c}"));
+        }
+        text.push('\n');
+        for i in 0..3 {
+            // The intact foot on its ball (200 N), the prosthetic foot in the air.
+            let t = i as f64 * 0.001;
+            text.push_str(&format!(
+                "{t},0.1,0.9,0.15,0.3,0.2,-0.1,-0.2,0.05,0.1,0,0,0,0,200,20,0\n"
+            ));
+        }
+        let csv = dir.path().join("results.csv");
+        std::fs::write(&csv, text).unwrap();
+        let params = ["plant.subject=2".to_owned()];
+        assert_eq!(missing_output(&csv, &params).unwrap(), None);
+        let w = export_run(&csv, &params, dir.path(), "A").unwrap();
+        let motion = Storage::parse(&std::fs::read_to_string(&w.motion).unwrap()).unwrap();
+        assert!((motion.column("pelvis_tilt").unwrap()[0] + 0.15f64.to_degrees()).abs() < 1e-9);
+        assert!((motion.column("hip_flexion_l").unwrap()[2] + 0.2f64.to_degrees()).abs() < 1e-9);
+        let loads = Storage::parse(&std::fs::read_to_string(&w.loads).unwrap()).unwrap();
+        assert_eq!(loads.column("ball_l_force_vy").unwrap()[0], 200.0);
+        assert_eq!(loads.column("ball_l_force_vx").unwrap()[0], 20.0);
+        assert_eq!(loads.column("heel_r_force_vy").unwrap()[0], 0.0);
+        let xml = std::fs::read_to_string(&w.loads_description).unwrap();
+        assert!(xml.contains("<applied_to_body>foot_l</applied_to_body>"));
+        // Without the whole body's outputs (a prescribed-limb file) the export says which.
+        let limb = results_csv(dir.path());
+        assert_eq!(
+            missing_output(&limb, &params).unwrap().as_deref(),
+            Some("plant.trunk_pitch")
+        );
+    }
+
+    #[test]
     fn a_results_file_without_the_pose_is_found_from_its_header() {
         let dir = tempfile::tempdir().unwrap();
-        assert_eq!(missing_output(&results_csv(dir.path())).unwrap(), None);
+        assert_eq!(missing_output(&results_csv(dir.path()), &[]).unwrap(), None);
         let path = dir.path().join("other.csv");
         std::fs::write(&path, "time,plant.socket_compression,plant.hip_x\n0,0,0\n").unwrap();
         assert_eq!(
-            missing_output(&path).unwrap().as_deref(),
+            missing_output(&path, &[]).unwrap().as_deref(),
             Some("plant.hip_height")
         );
     }
