@@ -26,6 +26,9 @@ pub enum Command {
     Optimize(OptimizeArgs),
     /// Walk once and print the gait measures (JSON).
     Walk(WalkArgs),
+    /// With --controller-set: the prosthetic ankle's late-stance response to one equilibrium
+    /// changed by +-delta (strides 6-10, 40-60 %), decomposed into trunk, hip, knee and foot.
+    Respond(RespondArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -94,10 +97,23 @@ pub struct WalkArgs {
     pub common: Common,
 }
 
+#[derive(clap::Args, Debug)]
+pub struct RespondArgs {
+    #[command(flatten)]
+    pub common: Common,
+    /// The equilibrium changed: `theta_eq[I]`.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(0..4))]
+    pub equilibrium: u8,
+    /// The change, rad (walked +delta and -delta).
+    #[arg(long, default_value_t = 0.1)]
+    pub delta: f64,
+}
+
 pub fn run(args: Args) -> Result<()> {
     match args.command {
         Command::Optimize(a) => run_optimize(a),
         Command::Walk(a) => run_walk(a),
+        Command::Respond(a) => run_respond(a),
     }
 }
 
@@ -258,5 +274,53 @@ fn run_walk(a: WalkArgs) -> Result<()> {
         "cost": terms,
     });
     println!("{}", serde_json::to_string_pretty(&out)?);
+    Ok(())
+}
+
+/// Largest equilibrium change (rad): the controller's equilibria are bounded to +-30 deg.
+pub const MAX_DELTA: f64 = 0.5;
+
+fn run_respond(a: RespondArgs) -> Result<()> {
+    check_common(&a.common)?;
+    if a.common.controller_set.is_none() {
+        bail!("respond needs --controller-set (the paper's controller is what it changes)");
+    }
+    if !(a.delta.is_finite() && a.delta > 0.0 && a.delta <= MAX_DELTA) {
+        bail!("--delta {} is outside (0, {MAX_DELTA}] rad", a.delta);
+    }
+    let gains = start_gains(&a.common.gains)?;
+    let s = settings(&a.common, 0);
+    let r = legsim_subject::response::respond(&gains, &s.walk, a.equilibrium as usize, a.delta);
+    let i = a.equilibrium;
+    eprintln!(
+        "theta_eq[{i}] +-{} rad at a {:.4} s stride; strides 6-10, 40-60 % (deg):",
+        a.delta, r.stride_period
+    );
+    eprintln!("  walk      strides  end       ankle   trunk    hip  thigh   knee   foot");
+    for w in &r.walks {
+        let end = w
+            .fell_at
+            .map_or("walked".to_owned(), |t| format!("fell {t:.2}s"));
+        match &w.late_stance {
+            Some(l) => eprintln!(
+                "  {:+.3}  {:>7}  {end:<9} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2} {:6.2}",
+                w.change, w.strides, l.ankle, l.trunk_pitch, l.hip, l.thigh, l.knee, l.foot
+            ),
+            None => eprintln!(
+                "  {:+.3}  {:>7}  {end:<9} (strides 6-10 not walked)",
+                w.change, w.strides
+            ),
+        }
+    }
+    for (label, d) in [("+delta", &r.up), ("-delta", &r.down)] {
+        if let Some(d) = d {
+            eprintln!(
+                "  {label}: ankle {:+.2} = trunk {:+.2} - hip {:+.2} + knee {:+.2} + foot {:+.2} \
+                 (thigh {:+.2})",
+                d.ankle, d.trunk_pitch, d.hip, d.knee, d.foot, d.thigh
+            );
+        }
+    }
+    println!("{}", serde_json::to_string_pretty(&r)?);
     Ok(())
 }

@@ -1073,3 +1073,25 @@ fn subject_options_are_refused_by_name_before_allocation() {
     }
     assert!(fs::read_dir(dir.path()).unwrap().next().is_none());
 }
+
+/// `legsim subject respond` changes the paper's controller, so it needs a set, and its change
+/// is bounded (the controller's equilibria are bounded to +-30 deg).
+#[test]
+fn subject_respond_refuses_what_it_cannot_walk() {
+    for (args, says) in [
+        (vec!["--delta", "0.1"], "--controller-set"),
+        (vec!["--controller-set", "B", "--delta", "0"], "--delta"),
+        (vec!["--controller-set", "B", "--delta", "inf"], "--delta"),
+        (
+            vec!["--controller-set", "B", "--equilibrium", "4"],
+            "--equilibrium",
+        ),
+    ] {
+        let mut all = vec!["subject", "respond"];
+        all.extend(args.iter().copied());
+        let o = legsim_within(&all, Duration::from_secs(20));
+        let e = stderr(&o);
+        assert!(!o.status.success(), "{args:?}: {e}");
+        assert!(e.contains(says), "{args:?}: {e}");
+    }
+}

@@ -8,4 +8,5 @@
 pub mod cost;
 pub mod gait;
 pub mod optimize;
+pub mod response;
 pub mod walk;

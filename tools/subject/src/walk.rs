@@ -84,6 +84,14 @@ pub struct WalkOptions {
     /// warm-up's stride (at `stride_period` if the subject fell in the warm-up).
     #[serde(default)]
     pub synchronise: bool,
+    /// With the paper's controller: added to its set's `theta_eq[0..4]` (rad), as a
+    /// responsiveness test changes an equilibrium ([`crate::response`]); zero in every search.
+    #[serde(default, skip_serializing_if = "all_zero")]
+    pub equilibrium_change: [f64; 4],
+}
+
+fn all_zero(v: &[f64; 4]) -> bool {
+    v.iter().all(|x| *x == 0.0)
 }
 
 /// The range the plant declares for its parameter `name` (the walks set the plant's body,
@@ -133,6 +141,7 @@ impl WalkOptions {
             substep: 2.5e-4,
             stride_period: default_stride_period(),
             synchronise: false,
+            equilibrium_change: [0.0; 4],
         }
     }
 }
@@ -169,6 +178,9 @@ pub struct Trace {
     pub weight: f64,
     /// The plant's gait phase (the amputee; empty for the able-bodied walker).
     pub phase: Vec<f64>,
+    /// The prosthetic foot's sole angle to the belt, toe up positive (deg; the amputee, the
+    /// plant's `foot_angle`).
+    pub foot_angle: Vec<f64>,
     /// The stride period of the walk's controller and plant (s; the amputee).
     pub stride_period: f64,
 }
@@ -178,30 +190,33 @@ pub fn walk(gains: &Gains, options: &WalkOptions) -> Trace {
     match options.walker {
         Walker::AbleBodied => walk_able_bodied(gains, options),
         Walker::Amputee => walk_amputee(gains, options, None),
-        Walker::Paper(set) if options.synchronise => {
-            let warm_up = WalkOptions {
-                duration: WARM_UP_STRIDES as f64 * options.stride_period,
+        Walker::Paper(set) if options.synchronise => walk_amputee(
+            gains,
+            &WalkOptions {
+                stride_period: synchronised_period(gains, options, set),
                 ..*options
-            };
-            let t = walk_amputee(gains, &warm_up, Some(set));
-            // A warm-up the subject did not finish says nothing about its stride.
-            let stride_period = t
-                .fell_at
-                .is_none()
-                .then(|| synchronised_stride(&t.time, &t.phase))
-                .flatten()
-                .unwrap_or(options.stride_period);
-            walk_amputee(
-                gains,
-                &WalkOptions {
-                    stride_period,
-                    ..*options
-                },
-                Some(set),
-            )
-        }
+            },
+            Some(set),
+        ),
         Walker::Paper(set) => walk_amputee(gains, options, Some(set)),
     }
+}
+
+/// The stride period a synchronised walk of `options` with `set` runs at: a warm-up walk of
+/// [`WARM_UP_STRIDES`] at `options.stride_period`, then [`synchronised_stride`] of it, or
+/// `options.stride_period` if the subject fell in the warm-up (a warm-up the subject did not
+/// finish says nothing about its stride).
+pub fn synchronised_period(gains: &Gains, options: &WalkOptions, set: PaperSet) -> f64 {
+    let warm_up = WalkOptions {
+        duration: WARM_UP_STRIDES as f64 * options.stride_period,
+        ..*options
+    };
+    let t = walk_amputee(gains, &warm_up, Some(set));
+    t.fell_at
+        .is_none()
+        .then(|| synchronised_stride(&t.time, &t.phase))
+        .flatten()
+        .unwrap_or(options.stride_period)
 }
 
 /// The ideal biological ankle's torque (N m, plantarflexor positive) at the plant's gait phase
@@ -219,8 +234,13 @@ pub fn ideal_ankle(body_mass: f64, phase: f64, angle: f64, velocity: f64) -> f64
     )
 }
 
-/// The paper's controller with `set`, initialised, its stride period `stride_period`.
-fn paper_controller(set: PaperSet, stride_period: f64) -> Option<impedance_controller::Controller> {
+/// The paper's controller with `set` (its `theta_eq[i]` changed by `equilibrium_change[i]`),
+/// initialised, its stride period `stride_period`.
+fn paper_controller(
+    set: PaperSet,
+    stride_period: f64,
+    equilibrium_change: [f64; 4],
+) -> Option<impedance_controller::Controller> {
     use impedance_controller::Controller;
     use legsim_model::{Model, Status};
     let info = Controller::info();
@@ -230,6 +250,11 @@ fn paper_controller(set: PaperSet, stride_period: f64) -> Option<impedance_contr
         .ok()?;
     let vr = info.value_reference("stride_period")? as usize;
     info.variables[vr].write(&mut c, stride_period).ok()?;
+    for (i, change) in equilibrium_change.iter().enumerate() {
+        let v = &info.variables[info.value_reference(&format!("theta_eq[{i}]"))? as usize];
+        let value = (v.get)(&c) + change;
+        v.write(&mut c, value).ok()?;
+    }
     c.check_parameters().ok()?;
     c.setup_experiment(0.0, None);
     (c.exit_initialization_mode(&mut Quiet) != Status::Error).then_some(c)
@@ -297,7 +322,8 @@ fn walk_amputee(gains: &Gains, options: &WalkOptions, paper: Option<PaperSet>) -
     ];
     let torque = vr("ankle_torque");
     let mut controller = match paper {
-        Some(set) => match paper_controller(set, options.stride_period) {
+        Some(set) => match paper_controller(set, options.stride_period, options.equilibrium_change)
+        {
             Some(c) => Some(c),
             None => {
                 t.fell_at = Some(0.0);
@@ -364,6 +390,7 @@ fn walk_amputee(gains: &Gains, options: &WalkOptions, paper: Option<PaperSet>) -
         t.speed.push(get(&plant, "walking_speed"));
         t.pitch.push(get(&plant, "trunk_pitch") * deg);
         t.phase.push(get(&plant, "gait_phase"));
+        t.foot_angle.push(get(&plant, "foot_angle") * deg);
         if x.abs() > OFF_THE_BELT {
             t.fell_at = Some((k + 1) as f64 * SAMPLE);
             break;
