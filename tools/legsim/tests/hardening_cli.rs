@@ -727,6 +727,35 @@ fn a_sweep_does_not_resume_rows_computed_with_other_fixed_options() {
     let o = sweep(&["--stop-time", "3.5", "--restart"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("0 already done"), "{}", stderr(&o));
+    // Issue 30, class 3: without its sidecar, or with a corrupt one, nothing is reused (the
+    // rows were reused with a warning, and the new sidecar then vouched for them).
+    let now = fs::read_to_string(&out).unwrap();
+    let sidecar = dir.path().join("runs.csv.options.json");
+    for (record, says) in [(None, "is missing"), (Some("{\"par"), "no readable record")] {
+        match record {
+            None => fs::remove_file(&sidecar).unwrap(),
+            Some(text) => fs::write(&sidecar, text).unwrap(),
+        }
+        let o = sweep(&["--stop-time", "3.5"]);
+        assert_fails_with(&o, &[says, "--restart"]);
+        assert_eq!(fs::read_to_string(&out).unwrap(), now, "{says}");
+        assert_eq!(
+            fs::read_to_string(&sidecar).ok().as_deref(),
+            record,
+            "{says}"
+        );
+    }
+    // A directory as --out: refused as one, without a word of resuming.
+    let o = legsim(&[
+        "sweep",
+        p(&ssp),
+        "--grid",
+        "controller.alpha=1",
+        "--out",
+        p(dir.path()),
+    ]);
+    assert_fails_with(&o, &["is a directory"]);
+    assert!(!stderr(&o).contains("resum"), "{}", stderr(&o));
 }
 
 #[test]

@@ -26,22 +26,63 @@ pub fn options_path(out: &Path) -> PathBuf {
     out.with_file_name(name)
 }
 
-/// Refuses to resume `out` when it was computed with other fixed options (unless `restart`:
-/// then its rows are dropped), and records this sweep's options in `sidecar`.
+/// What the sidecar of an existing `runs.csv` says.
+enum Recorded {
+    Options(serde_json::Value),
+    Missing,
+    Unreadable(String),
+}
+
+fn recorded(sidecar: &Path) -> Recorded {
+    match std::fs::read_to_string(sidecar) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Recorded::Missing,
+        Err(e) => Recorded::Unreadable(e.to_string()),
+        Ok(text) => match serde_json::from_str::<serde_json::Value>(&text) {
+            Ok(v) if v.is_object() => Recorded::Options(v),
+            Ok(_) => Recorded::Unreadable("not a JSON object".into()),
+            Err(e) => Recorded::Unreadable(e.to_string()),
+        },
+    }
+}
+
+/// Refuses to resume `out` unless its sidecar records this sweep's fixed options: computed with
+/// other options, or with no readable record of them (a missing or corrupt sidecar), none of
+/// its rows can be vouched for, so nothing is reused (with `restart` its rows are dropped
+/// instead). Then records this sweep's options in `sidecar`.
 pub fn prepare_resume(
     out: &Path,
     sidecar: &Path,
     fixed: &serde_json::Value,
     restart: bool,
 ) -> Result<()> {
+    if std::fs::metadata(out).is_ok_and(|m| m.is_dir()) {
+        bail!(
+            "--out {} is a directory: give the runs file's path (e.g. {})",
+            out.display(),
+            out.join("runs.csv").display()
+        );
+    }
     let has_rows = std::fs::metadata(out).is_ok_and(|m| m.len() > 0);
     if has_rows {
-        let recorded: Option<serde_json::Value> = std::fs::read_to_string(sidecar)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok());
-        match recorded {
-            Some(r) if r == *fixed => {}
-            _ if restart => {
+        let why = match recorded(sidecar) {
+            Recorded::Options(r) if r == *fixed => None,
+            Recorded::Options(r) => Some(format!(
+                "was computed with other fixed options:\n  recorded: {r}\n  now:      {fixed}"
+            )),
+            Recorded::Missing => Some(format!(
+                "has no record of the fixed options its rows were computed with ({} is \
+                 missing), so none of them is reused",
+                sidecar.display()
+            )),
+            Recorded::Unreadable(e) => Some(format!(
+                "has no readable record of its fixed options ({}: {e}), so none of its rows \
+                 is reused",
+                sidecar.display()
+            )),
+        };
+        match why {
+            None => {}
+            Some(_) if restart => {
                 std::fs::remove_file(out)
                     .with_context(|| format!("cannot remove {} (--restart)", out.display()))?;
                 eprintln!(
@@ -49,16 +90,9 @@ pub fn prepare_resume(
                     out.display()
                 );
             }
-            Some(r) => bail!(
-                "{} was computed with other fixed options:\n  recorded: {r}\n  now:      \
-                 {fixed}\npass --restart to start over, or choose another --out",
+            Some(why) => bail!(
+                "{} {why}\npass --restart to start over, or choose another --out",
                 out.display()
-            ),
-            None => eprintln!(
-                "legsim sweep: warning: {} has no record of its fixed options ({}); resuming \
-                 on the assumption that they are the same",
-                out.display(),
-                sidecar.display()
             ),
         }
     }
@@ -81,4 +115,67 @@ pub fn run_resumable(sweep: &Sweep, out: &Path, restart: bool) -> Result<SweepRe
             let _ = std::fs::remove_file(&sidecar);
         }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn case(rows: bool, sidecar: Option<&str>, restart: bool) -> (Result<()>, bool) {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("runs.csv");
+        if rows {
+            std::fs::write(&out, "run,controller.alpha,status,error\n0,1,ok,\n").unwrap();
+        }
+        let side = options_path(&out);
+        if let Some(text) = sidecar {
+            std::fs::write(&side, text).unwrap();
+        }
+        let fixed = serde_json::json!({"stop_time": 3.0});
+        let r = prepare_resume(&out, &side, &fixed, restart);
+        let kept = out.exists();
+        if r.is_ok() {
+            let now: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&side).unwrap()).unwrap();
+            assert_eq!(now, fixed, "the sidecar records this sweep's options");
+        }
+        (r, kept)
+    }
+
+    #[test]
+    fn rows_are_reused_only_under_a_sidecar_that_records_the_same_options() {
+        let same = r#"{"stop_time": 3.0}"#;
+        assert!(case(true, Some(same), false).0.is_ok());
+        assert!(case(false, None, false).0.is_ok(), "nothing to resume");
+        for (sidecar, says) in [
+            (None, "is missing"),
+            (Some("{\"stop_ti"), "no readable record"),
+            (Some("[1, 2]"), "not a JSON object"),
+            (Some(r#"{"stop_time": 4.0}"#), "other fixed options"),
+        ] {
+            let (r, kept) = case(true, sidecar, false);
+            let e = format!("{:#}", r.unwrap_err());
+            assert!(
+                e.contains(says) && e.contains("--restart"),
+                "{sidecar:?}: {e}"
+            );
+            assert!(kept, "{sidecar:?}: the rows stay on disk");
+            let (r, kept) = case(true, sidecar, true);
+            assert!(r.is_ok() && !kept, "{sidecar:?}: --restart drops the rows");
+        }
+    }
+
+    #[test]
+    fn a_directory_is_not_a_runs_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = prepare_resume(
+            dir.path(),
+            &options_path(dir.path()),
+            &serde_json::json!({}),
+            false,
+        )
+        .unwrap_err();
+        let e = format!("{e:#}");
+        assert!(e.contains("is a directory") && !e.contains("resum"), "{e}");
+    }
 }

@@ -55,6 +55,12 @@ pub fn record(
 /// Records of a `runs.csv`, tolerating a last line cut short by a kill (it is dropped, as is
 /// any record with the wrong number of fields).
 pub(crate) fn read_records(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>)> {
+    let (header, numbered) = read_numbered_records(path)?;
+    Ok((header, numbered.into_iter().map(|(_, r)| r).collect()))
+}
+
+/// [`read_records`] with each record's line number in the file (1: the header).
+fn read_numbered_records(path: &Path) -> Result<(Vec<String>, Vec<(u64, Vec<String>)>)> {
     let mut bytes = fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
     // Only complete lines count: a kill may have cut the last one short.
     let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
@@ -72,7 +78,8 @@ pub(crate) fn read_records(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>
     for r in reader.records() {
         let r = r.with_context(|| format!("reading {}", path.display()))?;
         if r.len() == header.len() {
-            records.push(r.iter().map(str::to_string).collect());
+            let line = r.position().map_or(0, |p| p.line());
+            records.push((line, r.iter().map(str::to_string).collect()));
         }
     }
     Ok((header, records))
@@ -137,8 +144,10 @@ impl RunsFile {
     /// Opens `path` for the sweep of `grid`. A missing or empty file is created with the
     /// header. An existing one must have the same header; its `ok` rows are kept (their run
     /// indices are returned: they are not run again), failed and cut-short rows are dropped
-    /// (the failed runs run again). A row whose parameters differ from the grid's for its
-    /// run index is an error: the file belongs to another sweep.
+    /// (the failed runs run again). Refused by line, since no row of such a file can be
+    /// trusted: a row whose parameters differ from the grid's for its run index (the file
+    /// belongs to another sweep), a run that has two rows, an `ok` row whose metric is missing,
+    /// not a number or not finite.
     pub fn open(
         path: &Path,
         header: Vec<String>,
@@ -150,7 +159,7 @@ impl RunsFile {
         let mut done = BTreeSet::new();
         let exists = fs::metadata(path).is_ok_and(|m| m.len() > 0);
         if exists {
-            let (found, records) = read_records(path)?;
+            let (found, records) = read_numbered_records(path)?;
             if found != header {
                 bail!(
                     "{} exists with another header (another sweep?):\n  found:    {}\n  expected: {}\n\
@@ -161,9 +170,18 @@ impl RunsFile {
                 );
             }
             let status = header.len() - 2;
+            let metrics = 1 + grid.names().len()..status;
             let mut kept = Vec::new();
-            for r in records {
-                let run = run_index(&r, path)?;
+            let mut lines: BTreeMap<usize, u64> = BTreeMap::new();
+            for (line, r) in records {
+                let at = || format!("{} line {line}", path.display());
+                let run = run_index(&r, path).with_context(at)?;
+                if let Some(first) = lines.insert(run, line) {
+                    bail!(
+                        "{}: run {run} has a second row (the first at line {first})",
+                        at()
+                    );
+                }
                 let point = grid.point(run).with_context(|| {
                     format!(
                         "{}: run {run} is outside the grid of {} runs",
@@ -181,7 +199,18 @@ impl RunsFile {
                         );
                     }
                 }
-                if r[status] == OK && done.insert(run) {
+                if r[status] == OK {
+                    for k in metrics.clone() {
+                        if !r[k].parse::<f64>().is_ok_and(f64::is_finite) {
+                            bail!(
+                                "{}: run {run} is `ok` but its {} is {:?}, not a finite number",
+                                at(),
+                                header[k],
+                                r[k]
+                            );
+                        }
+                    }
+                    done.insert(run);
                     kept.push(r);
                 }
             }

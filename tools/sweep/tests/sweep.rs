@@ -367,3 +367,49 @@ fn every_worker_gets_its_own_unpacked_fmu_binaries() {
     };
     assert_ne!(binary(0), binary(1), "a copy per worker, not a shared file");
 }
+
+/// A `runs.csv` none of whose rows a resume may trust is refused by line before anything runs
+/// (issue 30, class 3), and left as it was.
+#[test]
+fn a_resume_refuses_rows_it_cannot_trust_by_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("runs.csv");
+    let header = legsim_sweep::runs::header(
+        &Grid::parse(&["controller.alpha=1,2"]).unwrap(),
+        &[Metric::ALL[0]],
+    );
+    let head = header.join(",");
+    let grid = || Grid::parse(&["controller.alpha=1,2"]).unwrap();
+    for (rows, says) in [
+        ("0,1,,ok,", "line 2: run 0 is `ok` but its"),
+        ("0,1,abc,ok,", "\"abc\", not a finite number"),
+        ("0,1,NaN,ok,", "\"NaN\", not a finite number"),
+        ("0,1,inf,ok,", "not a finite number"),
+        (
+            "0,1,5,ok,\n1,2,6,ok,\n0,1,5,ok,",
+            "line 4: run 0 has a second row (the first at line 2)",
+        ),
+        (
+            "0,1,,failed,boom\n0,1,5,ok,",
+            "line 3: run 0 has a second row",
+        ),
+        ("x,1,5,ok,", "line 2"),
+    ] {
+        let text = format!("{head}\n{rows}\n");
+        fs::write(&path, &text).unwrap();
+        let e = match legsim_sweep::runs::RunsFile::open(&path, header.clone(), &grid()) {
+            Ok(_) => panic!("{rows:?}: opened"),
+            Err(e) => format!("{e:#}"),
+        };
+        assert!(e.contains(says), "{rows:?}: {e}");
+        assert_eq!(
+            fs::read_to_string(&path).unwrap(),
+            text,
+            "{rows:?}: left as it was"
+        );
+    }
+    // A good file: its ok row is kept, its failed row runs again.
+    fs::write(&path, format!("{head}\n0,1,5,ok,\n1,2,,failed,boom\n")).unwrap();
+    let (_, done) = legsim_sweep::runs::RunsFile::open(&path, header.clone(), &grid()).unwrap();
+    assert_eq!(done, BTreeSet::from([0]));
+}
