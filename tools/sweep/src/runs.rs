@@ -59,8 +59,11 @@ pub(crate) fn read_records(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>
     Ok((header, numbered.into_iter().map(|(_, r)| r).collect()))
 }
 
-/// [`read_records`] with each record's line number in the file (1: the header).
-fn read_numbered_records(path: &Path) -> Result<(Vec<String>, Vec<(u64, Vec<String>)>)> {
+/// A record's fields with its line number in the file (1: the header).
+type NumberedRecord = (u64, Vec<String>);
+
+/// [`read_records`] with each record's line number.
+fn read_numbered_records(path: &Path) -> Result<(Vec<String>, Vec<NumberedRecord>)> {
     let mut bytes = fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
     // Only complete lines count: a kill may have cut the last one short.
     let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
