@@ -176,13 +176,15 @@ impl AtomicOutput {
     /// After a failure: removes the temporary file when it holds no more than `header_lines`
     /// lines (nothing was computed) and returns `None`; otherwise keeps what was written and
     /// returns where: the target when it did not exist before, else the `.partial` file
-    /// beside it (the existing target stays as it was).
+    /// beside it (the existing target stays as it was). A last line cut short (a full disk
+    /// took part of it) is removed first, so the file kept holds complete lines only.
     pub fn abandon(self, header_lines: usize) -> Option<PathBuf> {
         let mut tmp = match self.sink {
             Sink::Temporary(tmp) => tmp,
             Sink::Direct(_) => return None, // written through: nothing to keep or remove
         };
         let _ = tmp.flush();
+        cut_to_last_line(tmp.as_file());
         if !has_more_lines(tmp.path(), header_lines) {
             return None; // dropped: removed
         }
@@ -193,6 +195,35 @@ impl AtomicOutput {
             };
         }
         tmp.keep().ok().map(|(_, path)| path)
+    }
+}
+
+/// Truncates `file` after its last newline (nothing if it ends in one or has none).
+fn cut_to_last_line(file: &File) {
+    use std::io::{Read, Seek, SeekFrom};
+    let Ok(len) = file.metadata().map(|m| m.len()) else {
+        return;
+    };
+    // Read backwards in blocks until a newline: only the cut line's bytes are read.
+    let mut reader = file;
+    let mut end = len;
+    let mut block = [0u8; 4096];
+    while end > 0 {
+        let start = end.saturating_sub(block.len() as u64);
+        let n = (end - start) as usize;
+        if reader.seek(SeekFrom::Start(start)).is_err()
+            || reader.read_exact(&mut block[..n]).is_err()
+        {
+            return;
+        }
+        if let Some(i) = block[..n].iter().rposition(|&b| b == b'\n') {
+            let keep = start + i as u64 + 1;
+            if keep < len {
+                let _ = file.set_len(keep);
+            }
+            return;
+        }
+        end = start;
     }
 }
 

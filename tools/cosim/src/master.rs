@@ -271,10 +271,14 @@ pub fn run<W: Write>(package: &Package, options: &RunOptions, out: W) -> Result<
     // (and an instance frees what is left when it is dropped).
     let freed = control.as_mut().map(|c| c.free_states(&mut instances));
     let flushed = recorder.flush();
-    let rows = recorder.rows();
-    let ended =
-        result.with_context(|| format!("co-simulation stopped; {rows} rows were written"))?;
-    flushed?;
+    // After a failed write (a full disk) only the rows the writer took whole are counted.
+    let rows = recorder.rows_written();
+    let ended = match (result, flushed) {
+        (Ok(ended), Ok(())) => Ok(ended),
+        (Err(e), _) => Err(e),
+        (Ok(_), Err(e)) => Err(anyhow::Error::new(e).context("writing the results")),
+    }
+    .with_context(|| format!("co-simulation stopped; {rows} rows were written"))?;
     freed.transpose()?;
     for instance in &mut instances {
         instance.terminate()?;

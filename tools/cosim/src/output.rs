@@ -407,6 +407,19 @@ mod tests {
     }
 
     #[test]
+    fn a_line_cut_short_is_not_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("cut.csv");
+        let out = AtomicOutput::create(&target).unwrap();
+        // 5000 bytes of rows, the last cut: the backwards read crosses a 4 KiB block.
+        let rows: String = (0..500).map(|k| format!("{k:08}\n")).collect::<String>();
+        out.file().write_all(rows.as_bytes()).unwrap();
+        out.file().write_all(b"12,3.4").unwrap();
+        assert_eq!(out.abandon(1).as_deref(), Some(target.as_path()));
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), rows);
+    }
+
+    #[test]
     fn a_failed_write_keeps_the_old_file_and_the_partial_rows_beside_it() {
         let dir = tempfile::tempdir().unwrap();
         let target = dir.path().join("keep.csv");

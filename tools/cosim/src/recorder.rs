@@ -1,7 +1,10 @@
 //! The result CSV: a header, then one row per communication point, streamed through a
 //! buffered writer that is flushed at least every half second of wall time, so a failure or a
-//! kill loses at most that much.
+//! kill loses at most that much. The recorder counts the bytes its writer accepted, so after a
+//! failed write (a full disk) it knows how many rows are complete on it
+//! ([`Recorder::rows_written`]), not only how many it was given.
 
+use std::collections::VecDeque;
 use std::io::{self, Write};
 use std::time::{Duration, Instant};
 
@@ -13,8 +16,32 @@ const CLOCK_CHECK: Duration = Duration::from_millis(10);
 /// At most this many rows between two clock reads.
 const MAX_ROWS_BETWEEN_CHECKS: u64 = 4096;
 
+/// A writer that counts the bytes its inner writer accepted.
+struct Counted<W> {
+    inner: W,
+    accepted: u64,
+}
+
+impl<W: Write> Write for Counted<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        self.accepted += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.inner.flush()
+    }
+}
+
 pub struct Recorder<W: Write> {
-    out: io::BufWriter<W>,
+    out: io::BufWriter<Counted<W>>,
+    /// Bytes given to the buffer so far, and the end offsets of the rows the writer has not
+    /// accepted whole yet (at most a buffer's worth: its capacity stops growing).
+    given: u64,
+    pending: VecDeque<u64>,
+    /// Rows the writer accepted whole.
+    written: u64,
     /// The row being formatted, reused (one `write_all` per row instead of one formatted
     /// write per number).
     line: Vec<u8>,
@@ -37,7 +64,13 @@ fn time_scale(step: f64) -> f64 {
 impl<W: Write> Recorder<W> {
     /// Writes the header `time,<columns...>`.
     pub fn new(out: W, columns: &[String], step: f64) -> io::Result<Self> {
-        let mut out = io::BufWriter::with_capacity(1 << 16, out);
+        let mut out = io::BufWriter::with_capacity(
+            1 << 16,
+            Counted {
+                inner: out,
+                accepted: 0,
+            },
+        );
         out.write_all(b"time")?;
         for c in columns {
             out.write_all(b",")?;
@@ -46,7 +79,10 @@ impl<W: Write> Recorder<W> {
         out.write_all(b"\n")?;
         out.flush()?;
         Ok(Recorder {
+            given: out.get_ref().accepted,
             out,
+            pending: VecDeque::with_capacity(1024),
+            written: 0,
             line: Vec::with_capacity(256),
             last_flush: Instant::now(),
             last_check: Instant::now(),
@@ -83,7 +119,11 @@ impl<W: Write> Recorder<W> {
             }
         }
         line.push(b'\n');
-        self.out.write_all(line)?;
+        self.given += line.len() as u64;
+        self.pending.push_back(self.given);
+        let written = self.out.write_all(line);
+        self.confirm();
+        written?;
         self.rows += 1;
         if self.rows >= self.next_check_row {
             self.check_clock()?;
@@ -118,8 +158,25 @@ impl<W: Write> Recorder<W> {
         self.out.flush()
     }
 
+    /// Rows given to the recorder.
     pub fn rows(&self) -> u64 {
         self.rows
+    }
+
+    /// Rows its writer accepted whole: after a failed write, the complete rows on the disk
+    /// (fewer than [`Recorder::rows`] by what the buffer held; a row cut short is not counted).
+    pub fn rows_written(&mut self) -> u64 {
+        self.confirm();
+        self.written
+    }
+
+    /// Counts the pending rows the writer has accepted whole.
+    fn confirm(&mut self) {
+        let accepted = self.out.get_ref().accepted;
+        while self.pending.front().is_some_and(|end| *end <= accepted) {
+            self.pending.pop_front();
+            self.written += 1;
+        }
     }
 }
 
@@ -352,6 +409,69 @@ mod tests {
         }
         let text = String::from_utf8(buf).unwrap();
         assert_eq!(text, "time,a.x\n0.3,0.3333333333333333\n");
+    }
+
+    /// A disk that fills after `room` bytes: it takes what fits, then fails.
+    struct Full {
+        taken: Vec<u8>,
+        room: usize,
+    }
+
+    impl Write for Full {
+        fn write(&mut self, b: &[u8]) -> io::Result<usize> {
+            let n = b.len().min(self.room - self.taken.len());
+            if n == 0 {
+                return Err(io::Error::new(io::ErrorKind::StorageFull, "no space left"));
+            }
+            self.taken.extend_from_slice(&b[..n]);
+            Ok(n)
+        }
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn on_a_full_disk_the_rows_written_are_the_complete_rows_on_it() {
+        // 200 kB of room: the buffer (64 KiB) has passed several times when the disk fills.
+        let mut r = Recorder::new(
+            Full {
+                taken: Vec::new(),
+                room: 200_000,
+            },
+            &["a".to_owned(), "b".to_owned()],
+            1e-3,
+        )
+        .unwrap();
+        let mut given = 0;
+        let failed = (0..100_000).find_map(|k| {
+            given = k;
+            r.row(
+                k as f64 * 1e-3,
+                [k as f64 / 7.0, 1.0 / (k as f64 + 3.0)].into_iter(),
+            )
+            .err()
+        });
+        assert!(failed.is_some(), "the disk filled");
+        let _ = r.flush();
+        let written = r.rows_written();
+        let taken = &r.out.get_ref().inner.taken;
+        let complete = taken.iter().filter(|&&b| b == b'\n').count() as u64 - 1;
+        assert_eq!(
+            written,
+            complete,
+            "given {given}, {} bytes on the disk",
+            taken.len()
+        );
+        assert!(
+            written < r.rows(),
+            "the buffer held rows that never reached it"
+        );
+        assert_ne!(
+            taken.last(),
+            Some(&b'\n'),
+            "the last row on it is cut short"
+        );
     }
 
     /// Counts the flushes that reach the writer under the recorder's buffer.

@@ -1020,6 +1020,34 @@ fn legsim_with_file_limit(kib: u64, args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// Issue 30, class 2: on a full disk (the file size limit reached while writing the results)
+/// the message's row count is the complete rows on the disk, and no row is cut short.
+#[test]
+fn on_a_full_disk_the_run_counts_the_rows_it_kept() {
+    let ssp = harness::treadmill_ssp();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run.csv");
+    // 32 MiB: above every file the run unpacks (a test build's plant library is up to about
+    // 20 MB), below the results of 60 s (about 45 MB).
+    let o = legsim_with_file_limit(
+        32768,
+        &["run", p(&ssp), "--stop-time", "60", "--out", p(&out)],
+    );
+    let e = stderr(&o);
+    assert!(!o.status.success(), "{e}");
+    let said: usize = e
+        .split(" rows were written")
+        .next()
+        .and_then(|head| head.rsplit(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no row count in: {e}"));
+    let text = fs::read_to_string(&out).unwrap();
+    assert!(text.ends_with('\n'), "a last line cut short was kept");
+    let rows = text.lines().count() - 1;
+    assert!(rows > 10, "{rows} rows");
+    assert_eq!(said, rows, "{e}");
+}
+
 #[test]
 fn a_demo_that_fails_while_writing_leaves_its_earlier_outputs_whole() {
     let dir = tempfile::tempdir().unwrap();
