@@ -162,3 +162,26 @@ fn the_same_seed_gives_the_same_gains_bit_for_bit() {
         c.provenance.cost.total
     );
 }
+
+/// Every committed gains file of the amputee reproduces its recorded cost: one walk of its own
+/// settings (the walk, the synchronisation, the controller's set, the substep, the weights)
+/// scores exactly what the search wrote (optimised gains are reproducible from their
+/// provenance). Bit for bit: the walk is deterministic.
+#[test]
+fn committed_gains_reproduce_their_recorded_cost() {
+    use legsim_subject::optimize::{GainsFile, score};
+    let files = gains::ADAPTED_JSON
+        .iter()
+        .map(|(set, text)| (format!("adapted/{set}"), *text))
+        .chain([("amputee".to_owned(), gains::AMPUTEE_JSON)]);
+    for (name, text) in files {
+        let file: GainsFile = serde_json::from_str(text).unwrap();
+        let terms = score(&file.gains, &file.provenance.settings);
+        println!("{name}: cost {:.4}", terms.total);
+        assert_eq!(
+            terms.total, file.provenance.cost.total,
+            "{name}: the walk of its provenance scores {} (recorded {})",
+            terms.total, file.provenance.cost.total
+        );
+    }
+}
