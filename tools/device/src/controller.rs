@@ -233,19 +233,36 @@ pub struct Controller {
     scaled: [f64; 3],
     /// The last outputs read ([`OUTPUTS`] order), in the contract's units.
     pub values: [f64; 5],
+    /// The contract's signals as this FMU carries them (the mapping applied), for the report.
+    pub signals: Vec<MappedSignal>,
 }
 
-/// Value references and scales of the contract names `names` on the FMU (mapped or not).
+/// One contract signal on the controller FMU: its variable and `fmu = contract * scale`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MappedSignal {
+    pub contract: &'static str,
+    pub fmu_variable: String,
+    pub scale: f64,
+}
+
+/// Value references and scales of the contract names `names` on the FMU (mapped or not), and
+/// each as a [`MappedSignal`] appended to `signals`.
 fn resolve_all<const N: usize>(
     fmu: &Fmu,
     mapping: &NameMapping,
-    names: [&str; N],
+    names: [&'static str; N],
+    signals: &mut Vec<MappedSignal>,
 ) -> Result<([u32; N], [f64; N])> {
     let mut vrs = [0u32; N];
     let mut scales = [1.0; N];
     for (i, name) in names.into_iter().enumerate() {
         let r = mapping.resolve(&fmu.description, name)?;
         (vrs[i], scales[i]) = (r.value_reference, r.scale);
+        signals.push(MappedSignal {
+            contract: name,
+            fmu_variable: r.name,
+            scale: r.scale,
+        });
     }
     Ok((vrs, scales))
 }
@@ -267,8 +284,9 @@ impl Controller {
             &CONNECTED,
             echo_log,
         )?;
-        let (inputs, input_scale) = resolve_all(&fmu, mapping, INPUTS)?;
-        let (outputs, output_scale) = resolve_all(&fmu, mapping, OUTPUTS)?;
+        let mut signals = Vec::new();
+        let (inputs, input_scale) = resolve_all(&fmu, mapping, INPUTS, &mut signals)?;
+        let (outputs, output_scale) = resolve_all(&fmu, mapping, OUTPUTS, &mut signals)?;
         Ok(Controller {
             instance,
             fmu,
@@ -278,6 +296,7 @@ impl Controller {
             output_scale,
             scaled: [0.0; 3],
             values: [0.0; 5],
+            signals,
         })
     }
 

@@ -99,6 +99,9 @@ pub struct Report {
     pub log_rows_written: u64,
     pub log_rows_dropped: u64,
     pub realtime: RealTime,
+    /// The contract's signals as the controller FMU carries them: the mapping applied (each
+    /// its own name and scale 1 without one).
+    pub controller_signals: Vec<crate::controller::MappedSignal>,
 }
 
 fn setting(requested: bool, result: std::result::Result<(), String>, what: &str) -> RtSetting {
@@ -245,6 +248,7 @@ fn go<T: Transport>(
     let (producer, writer) = logger::start(settings.log.as_deref(), settings.log_capacity)?;
     transport.start()?;
     let realtime = setup_realtime(settings.rt_priority, settings.cpu, settings.mlockall);
+    let controller_signals = controller.signals.clone();
     let mut rt = Runtime::new(
         controller,
         transport,
@@ -331,6 +335,7 @@ fn go<T: Transport>(
         log_rows_written: rows,
         log_rows_dropped: dropped,
         realtime,
+        controller_signals,
     };
     if let Some(path) = &settings.report {
         let text = serde_json::to_string_pretty(&report)?;

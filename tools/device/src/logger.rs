@@ -182,10 +182,12 @@ fn finish_log(output: Option<AtomicOutput>, written: Result<u64>) -> Result<u64>
     }
 }
 
+/// One log line. Numbers print in Rust's shortest round-trip form with an exponent where it is
+/// shorter (`{:?}`): the plain form (`{}`) printed a denormal sensor value as 300 digits.
 fn write_row<W: Write>(f: &mut W, r: &Record) -> std::io::Result<()> {
     writeln!(
         f,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3},{:.3}",
+        "{:?},{},{:?},{:?},{:?},{},{:?},{:?},{:?},{:?},{:?},{:?},{},{:.3},{:.3}",
         r.time,
         r.period,
         r.ankle_angle,
@@ -223,5 +225,29 @@ impl Drop for LogWriter {
         if let Some(h) = self.handle.take() {
             let _ = h.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_denormal_is_logged_short_and_exact() {
+        let r = Record {
+            time: 0.001,
+            heel_force: 1e-310,
+            ankle_angle: -0.25,
+            torque_command: 12.0,
+            ..Record::default()
+        };
+        let mut line = Vec::new();
+        write_row(&mut line, &r).unwrap();
+        let line = String::from_utf8(line).unwrap();
+        assert!(line.len() < 120, "{line}");
+        let fields: Vec<&str> = line.trim_end().split(',').collect();
+        assert_eq!(fields[4].parse::<f64>().unwrap(), 1e-310);
+        assert_eq!(fields[2].parse::<f64>().unwrap(), -0.25);
+        assert_eq!(fields[11].parse::<f64>().unwrap(), 12.0);
     }
 }

@@ -33,8 +33,8 @@ stride_period = "StridePeriod"
 /// Parameters in the contract's names and units, the same for both controllers.
 const PARAMS: [&str; 2] = ["stride_period=1.25", "theta_eq[1]=-0.08"];
 
-/// A 3 s SIL run as fast as possible; the log's path.
-fn run(dir: &Path, name: &str, args: DeviceArgs) -> PathBuf {
+/// A 3 s SIL run as fast as possible; the log's path and the report.
+fn run_reported(dir: &Path, name: &str, args: DeviceArgs) -> (PathBuf, legsim_device::Report) {
     let log = dir.join(format!("{name}.csv"));
     let args = DeviceArgs {
         as_fast_as_possible: true,
@@ -48,7 +48,12 @@ fn run(dir: &Path, name: &str, args: DeviceArgs) -> PathBuf {
     let report = legsim_device::run_with(&settings(&args), stop, reset).unwrap();
     assert_eq!(report.fault_count, 0, "{name}: {:?}", report.faults);
     assert_eq!(report.log_rows_written, 3000, "{name}");
-    log
+    (log, report)
+}
+
+/// [`run_reported`]'s log.
+fn run(dir: &Path, name: &str, args: DeviceArgs) -> PathBuf {
+    run_reported(dir, name, args).0
 }
 
 #[test]
@@ -64,7 +69,25 @@ fn the_partner_controller_under_a_mapping_commands_our_torques() {
         map: vec!["theta_eq[1]=ThetaEq1".into()],
         ..sil_args()
     };
-    let theirs = read_csv(&run(dir.path(), "theirs", theirs_args));
+    let (log, report) = run_reported(dir.path(), "theirs", theirs_args);
+    let theirs = read_csv(&log);
+    // The report records the mapping applied: each contract signal's FMU variable and scale.
+    let signal = |name: &str| {
+        report
+            .controller_signals
+            .iter()
+            .find(|s| s.contract == name)
+            .unwrap_or_else(|| panic!("{name} not in the report"))
+            .clone()
+    };
+    assert_eq!(signal("heel_force").fmu_variable, "HeelLoad");
+    let angle = signal("ankle_angle");
+    assert_eq!(angle.fmu_variable, "AnkleAngle");
+    assert!(
+        (angle.scale - 180.0 / std::f64::consts::PI).abs() < 1e-9,
+        "{angle:?}"
+    );
+    assert_eq!(report.controller_signals.len(), 8);
     let mut worst: f64 = 0.0;
     for name in [
         "ankle_angle",
