@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ImpedanceController" guid="{a97c3740-8b54-88c2-b790-7a1e2f30de11}" description="Ankle impedance controller with continuously varying stance stiffness and damping and multiple equilibria (Anil Kumar, Hong, Hur), time-based phase reset by heel strike; options: state-based (thigh phase portrait) phase, smooth equilibrium transitions" author="legsim contributors" version="0.2.0" copyright="legsim contributors" license="MIT OR Apache-2.0" generationTool="legsim-fmi2 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ImpedanceController" guid="{7d7738ff-184a-8ed5-859b-250a3f0aa73e}" description="Ankle impedance controller with continuously varying stance stiffness and damping and multiple equilibria (Anil Kumar, Hong, Hur), time-based phase reset by heel strike; options: state-based (thigh phase portrait) phase, smooth equilibrium transitions" author="legsim contributors" version="0.2.1" copyright="legsim contributors" license="MIT OR Apache-2.0" generationTool="legsim-fmi2 0.1.0" generationDateAndTime="2026-12-14T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ImpedanceController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -69,58 +69,58 @@
       <Boolean/>
     </ScalarVariable>
     <ScalarVariable name="k[0]" valueReference="11" description="stance stiffness polynomial coefficient of s^0 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.32" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="0.32" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[1]" valueReference="12" description="stance stiffness polynomial coefficient of s^1 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="199.97" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="199.97" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[2]" valueReference="13" description="stance stiffness polynomial coefficient of s^2 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="-3424.51" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="-3424.51" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[3]" valueReference="14" description="stance stiffness polynomial coefficient of s^3 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="17340.71" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="17340.71" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[4]" valueReference="15" description="stance stiffness polynomial coefficient of s^4 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="-19977.92" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="-19977.92" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[5]" valueReference="16" description="stance stiffness polynomial coefficient of s^5 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[6]" valueReference="17" description="stance stiffness polynomial coefficient of s^6 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[7]" valueReference="18" description="stance stiffness polynomial coefficient of s^7 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="k[8]" valueReference="19" description="stance stiffness polynomial coefficient of s^8 (used for s &lt; stance_end; k[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[0]" valueReference="20" description="stance damping polynomial coefficient of s^0 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.12" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="0.12" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[1]" valueReference="21" description="stance damping polynomial coefficient of s^1 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="31.21" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="31.21" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[2]" valueReference="22" description="stance damping polynomial coefficient of s^2 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="-158.46" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="-158.46" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[3]" valueReference="23" description="stance damping polynomial coefficient of s^3 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="261.35" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="261.35" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[4]" valueReference="24" description="stance damping polynomial coefficient of s^4 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="-140.21" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="-140.21" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[5]" valueReference="25" description="stance damping polynomial coefficient of s^5 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[6]" valueReference="26" description="stance damping polynomial coefficient of s^6 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[7]" valueReference="27" description="stance damping polynomial coefficient of s^7 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="d[8]" valueReference="28" description="stance damping polynomial coefficient of s^8 (used for s &lt; stance_end; d[0] is also the swing value)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="0.0" min="-10000000.0" max="10000000.0"/>
+      <Real unit="N.m.s/rad" start="0.0" min="-10000000.0" max="10000000.0"/>
     </ScalarVariable>
     <ScalarVariable name="stance_end" valueReference="29" description="end of stance as a gait fraction, in (0, 1]: the polynomials apply for s &lt; stance_end, k[0] and d[0] after" causality="parameter" variability="tunable" initial="exact">
       <Real start="0.63" min="0.0" max="1.0"/>
@@ -132,7 +132,7 @@
       <Real start="0.166" min="0.0" max="1000.0"/>
     </ScalarVariable>
     <ScalarVariable name="gamma" valueReference="32" description="constant stiffness offset: K = max(alpha P_k + gamma, 0)" causality="parameter" variability="tunable" initial="exact">
-      <Real start="20.0" min="-100000.0" max="100000.0"/>
+      <Real unit="N.m/rad" start="20.0" min="-100000.0" max="100000.0"/>
     </ScalarVariable>
     <ScalarVariable name="torque_limit" valueReference="33" description="symmetric saturation of ankle_torque, &gt; 0" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.m" start="150.0" min="0.0"/>

@@ -51,6 +51,7 @@ legsim_model::parameters! {
         /// Constant stiffness offset.
         pub gamma: f64 = 20.0 => 32, Tunable
             .description("constant stiffness offset: K = max(alpha P_k + gamma, 0)")
+            .unit("N.m/rad")
             .min(-GAMMA_LIMIT)
             .max(GAMMA_LIMIT),
         /// Symmetric limit of the commanded torque (N.m).

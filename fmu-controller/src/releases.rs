@@ -16,4 +16,10 @@ pub const RELEASES: &[Released] = &[
         version: "0.2.0",
         guid: "{a97c3740-8b54-88c2-b790-7a1e2f30de11}",
     },
+    // Units on the coefficients (k[i] N.m/rad, d[i] N.m.s/rad) and on gamma (N.m/rad); no
+    // variable added or moved.
+    Released {
+        version: "0.2.1",
+        guid: "{7d7738ff-184a-8ed5-859b-250a3f0aa73e}",
+    },
 ];

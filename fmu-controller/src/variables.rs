@@ -256,8 +256,10 @@ fn bool_value(b: bool) -> f64 {
     if b { 1.0 } else { 0.0 }
 }
 
+/// A coefficient has the unit of what its polynomial makes (`K(s) = sum k[i] s^i` in N.m/rad,
+/// `D(s)` in N.m.s/rad; `s` is dimensionless).
 macro_rules! coefficient {
-    ($base:literal, $field:ident, $i:literal, $what:literal) => {
+    ($base:literal, $field:ident, $i:literal, $what:literal, $unit:literal) => {
         Variable::real(
             concat!($base, "[", $i, "]"),
             Parameter,
@@ -274,6 +276,7 @@ macro_rules! coefficient {
             "[0] is also the swing value)"
         ))
         .start(B.$field[$i])
+        .unit($unit)
         .min(-COEFFICIENT_LIMIT)
         .max(COEFFICIENT_LIMIT)
         .setter(|c, x| {
@@ -285,29 +288,29 @@ macro_rules! coefficient {
 
 fn stiffness_coefficients() -> [Variable<Controller>; 9] {
     [
-        coefficient!("k", k, 0, "stiffness"),
-        coefficient!("k", k, 1, "stiffness"),
-        coefficient!("k", k, 2, "stiffness"),
-        coefficient!("k", k, 3, "stiffness"),
-        coefficient!("k", k, 4, "stiffness"),
-        coefficient!("k", k, 5, "stiffness"),
-        coefficient!("k", k, 6, "stiffness"),
-        coefficient!("k", k, 7, "stiffness"),
-        coefficient!("k", k, 8, "stiffness"),
+        coefficient!("k", k, 0, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 1, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 2, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 3, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 4, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 5, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 6, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 7, "stiffness", "N.m/rad"),
+        coefficient!("k", k, 8, "stiffness", "N.m/rad"),
     ]
 }
 
 fn damping_coefficients() -> [Variable<Controller>; 9] {
     [
-        coefficient!("d", d, 0, "damping"),
-        coefficient!("d", d, 1, "damping"),
-        coefficient!("d", d, 2, "damping"),
-        coefficient!("d", d, 3, "damping"),
-        coefficient!("d", d, 4, "damping"),
-        coefficient!("d", d, 5, "damping"),
-        coefficient!("d", d, 6, "damping"),
-        coefficient!("d", d, 7, "damping"),
-        coefficient!("d", d, 8, "damping"),
+        coefficient!("d", d, 0, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 1, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 2, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 3, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 4, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 5, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 6, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 7, "damping", "N.m.s/rad"),
+        coefficient!("d", d, 8, "damping", "N.m.s/rad"),
     ]
 }
 

@@ -182,8 +182,8 @@ fn declaration_matches_the_contract() {
     expect("clamping_active", Output, Boolean, None);
     expect("torque_saturated", Output, Boolean, None);
     for i in 0..9 {
-        expect(&format!("k[{i}]"), Parameter, Real, None);
-        expect(&format!("d[{i}]"), Parameter, Real, None);
+        expect(&format!("k[{i}]"), Parameter, Real, Some("N.m/rad"));
+        expect(&format!("d[{i}]"), Parameter, Real, Some("N.m.s/rad"));
     }
     expect("stance_end", Parameter, Real, None);
     expect("n_sections", Parameter, Integer, None);
@@ -193,7 +193,8 @@ fn declaration_matches_the_contract() {
     for j in 0..4 {
         expect(&format!("theta_eq[{j}]"), Parameter, Real, Some("rad"));
     }
-    for name in ["alpha", "beta", "gamma", "missed_strike_margin"] {
+    expect("gamma", Parameter, Real, Some("N.m/rad"));
+    for name in ["alpha", "beta", "missed_strike_margin"] {
         expect(name, Parameter, Real, None);
     }
     expect("stride_period", Parameter, Real, Some("s"));
