@@ -65,10 +65,9 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
     } else {
         1.0
     };
-    let angle: Vec<f64> = column(&data, &coordinate, "the data file")?
-        .iter()
-        .map(|a| a * to_rad)
-        .collect();
+    let raw = column(&data, &coordinate, "the data file")?;
+    check_units_declared(text, &data, &coordinate, &raw)?;
+    let angle: Vec<f64> = raw.iter().map(|a| a * to_rad).collect();
     let moment_name = format!("{coordinate}_moment");
     let moments = match (&o.moments, data.index(&moment_name)) {
         (_, Ok(_)) => None,
@@ -158,6 +157,26 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
         stride_period: Some(period),
         stride_period_source: "mean heel-strike interval".into(),
     })
+}
+
+/// Without `inDegrees` a storage file's rotations are radians (OpenSim's default); a joint
+/// angle beyond half a turn is then plainly in degrees (no ankle or knee turns 180 deg), and
+/// reading it as radians would be silently wrong by a factor of 57.
+fn check_units_declared(
+    text: &str,
+    data: &Storage,
+    coordinate: &str,
+    values: &[f64],
+) -> Result<(), DataError> {
+    let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !data.in_degrees && !Storage::declares_in_degrees(text) && largest > std::f64::consts::PI {
+        return Err(DataError::Other(format!(
+            "the header has no inDegrees and `{coordinate}` reaches {largest}: in radians that is \
+             more than half a turn, so it is in degrees; add inDegrees=yes to the header (or \
+             inDegrees=no if it really is radians)"
+        )));
+    }
+    Ok(())
 }
 
 /// `ankle_angle_r` etc.: the joint's coordinate on the requested or the only present side.
@@ -382,6 +401,29 @@ mod tests {
             "flexion moment +8 is an extensor torque of -8"
         );
         assert!(neg.format.contains("flexion negative"));
+    }
+
+    #[test]
+    fn angles_in_degrees_without_in_degrees_are_refused() {
+        // The test storage is in degrees (the ankle reaches 10 deg): without its inDegrees line
+        // it would be read as radians.
+        let text = storage(1.0);
+        assert!(text.contains("inDegrees=yes"));
+        let e = read(&text.replace("inDegrees=yes\n", ""), &opts(Joint::Ankle))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("no inDegrees") && e.contains("add inDegrees=yes"),
+            "{e}"
+        );
+        // Stated as radians, it is taken at its word.
+        assert!(
+            read(
+                &text.replace("inDegrees=yes", "inDegrees=no"),
+                &opts(Joint::Ankle)
+            )
+            .is_ok()
+        );
     }
 
     #[test]

@@ -53,6 +53,15 @@ pub enum StorageError {
     },
     #[error("line {line}, column `{column}`: value is not finite")]
     NotFinite { line: usize, column: String },
+    #[error(
+        "line {line}, column `{column}`: {value:e} is beyond {MAX_MAGNITUDE:e}, no quantity of \
+         a gait record"
+    )]
+    OutOfRange {
+        line: usize,
+        column: String,
+        value: f64,
+    },
     #[error("line {line}: time {time} does not increase")]
     TimeOrder { line: usize, time: f64 },
     #[error("missing column `{column}` (columns: {labels})")]
@@ -63,12 +72,27 @@ pub enum StorageError {
     DuplicateColumn { line: usize, column: String },
 }
 
+/// The largest magnitude a storage value may have. A gait record's numbers (times in s,
+/// angles in degrees or radians, forces in N, moments in N.m) stay far below it; beyond it the
+/// averages and derivatives of the estimate overflow (1e300 squared is infinite). An
+/// assumption with a margin of six orders of magnitude over a force plate's range.
+pub const MAX_MAGNITUDE: f64 = 1e12;
+
 impl Storage {
-    /// True if `text` looks like a storage file (an `endheader` line before any data).
+    /// True if `text` looks like a storage file: an `endheader` line, wherever the header ends
+    /// (as [`Storage::parse`] reads it; a line limit here would send a long header to the CSV
+    /// reader instead).
     pub fn detect(text: &str) -> bool {
         text.lines()
-            .take(64)
             .any(|l| l.trim().eq_ignore_ascii_case("endheader"))
+    }
+
+    /// Whether the header of `text` (the lines before `endheader`) states `inDegrees`.
+    pub fn declares_in_degrees(text: &str) -> bool {
+        text.lines()
+            .take_while(|l| !l.trim().eq_ignore_ascii_case("endheader"))
+            .filter_map(|l| l.split_once('='))
+            .any(|(key, _)| key.trim().eq_ignore_ascii_case("inDegrees"))
     }
 
     /// Parses a storage file. Rows must be as wide as the labels, finite, and in increasing
@@ -217,13 +241,19 @@ fn parse_row(line: &str, number: usize, labels: &[String]) -> Result<Vec<f64>, S
                 column: label.clone(),
                 value: (*cell).to_owned(),
             })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
+            if !v.is_finite() {
                 Err(StorageError::NotFinite {
                     line: number,
                     column: label.clone(),
                 })
+            } else if v.abs() > MAX_MAGNITUDE {
+                Err(StorageError::OutOfRange {
+                    line: number,
+                    column: label.clone(),
+                    value: v,
+                })
+            } else {
+                Ok(v)
             }
         })
         .collect()
@@ -256,6 +286,31 @@ mod tests {
             Storage::parse(&twice).unwrap_err().to_string(),
             "line 11: the column `ankle_angle_r` appears twice"
         );
+    }
+
+    #[test]
+    fn a_value_beyond_any_gait_quantity_is_refused_by_line_and_column() {
+        let huge = OPENSIM_4.replace("      2.5\t", "    1e300\t");
+        assert_eq!(
+            Storage::parse(&huge).unwrap_err().to_string(),
+            "line 13, column `ankle_angle_r`: 1e300 is beyond 1e12, no quantity of a gait record"
+        );
+    }
+
+    #[test]
+    fn a_long_header_is_still_a_storage_file() {
+        // 200 header lines before endheader: detected as parse reads it, not sent to the CSV
+        // reader by a line limit.
+        let long = OPENSIM_4.replace(
+            "inDegrees=yes\n",
+            &format!("inDegrees=yes\n{}", "comment line\n".repeat(200)),
+        );
+        assert!(Storage::detect(&long));
+        assert!(Storage::declares_in_degrees(&long));
+        assert_eq!(Storage::parse(&long).unwrap().rows.len(), 3);
+        assert!(!Storage::declares_in_degrees(
+            &long.replace("inDegrees=yes\n", "")
+        ));
     }
 
     #[test]
