@@ -249,6 +249,9 @@ pub struct Pose {
     u: VecQ,
     angle: [f64; 7],
     rate: [f64; 7],
+    /// `angle.sin_cos()` of each segment, once: every point's arms use them (a substep
+    /// evaluates some 20 points; their trigonometry was a third of a walk's time).
+    sin_cos: [(f64, f64); 7],
 }
 
 /// An arm `a e(alpha) + b e_perp(alpha)` on a segment.
@@ -274,6 +277,7 @@ impl Pose {
             u: *u,
             angle,
             rate,
+            sin_cos: angle.map(f64::sin_cos),
         }
     }
 
@@ -359,7 +363,7 @@ impl Body {
         let mut bias = Vector2::zeros();
         let (arms, n) = self.arms(point);
         for arm in &arms[..n] {
-            let (s, c) = pose.angle(arm.segment).sin_cos();
+            let (s, c) = pose.sin_cos[arm.segment.slot()];
             let r = Vector2::new(
                 arm.along * c - arm.across * s,
                 arm.along * s + arm.across * c,

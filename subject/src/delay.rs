@@ -78,23 +78,41 @@ impl<const N: usize> DelayLine<N> {
         if time >= t_new {
             return Some(Self::array(v_new));
         }
-        for i in 1..self.len {
-            let (t0, v0) = self.back(i);
-            if t0 <= time {
-                let (t1, v1) = self.back(i - 1);
-                let w = if t1 > t0 {
-                    (time - t0) / (t1 - t0)
-                } else {
-                    1.0
-                };
-                let mut out = [0.0; N];
-                for j in 0..N {
-                    out[j] = v0[j] + w * (v1[j] - v0[j]);
-                }
-                return Some(out);
+        // The newest sample at or before `time`: times never decrease, so the samples at or
+        // before it are the oldest `older` ones (a binary search; a scan from the newest read
+        // 80 samples for a 20 ms delay at 0.25 ms substeps, three times a substep).
+        let older = self.count_at_or_before(time);
+        if older == 0 {
+            return Some(Self::array(self.back(self.len - 1).1));
+        }
+        let i = self.len - older;
+        let (t0, v0) = self.back(i);
+        let (t1, v1) = self.back(i - 1);
+        let w = if t1 > t0 {
+            (time - t0) / (t1 - t0)
+        } else {
+            1.0
+        };
+        let mut out = [0.0; N];
+        for j in 0..N {
+            out[j] = v0[j] + w * (v1[j] - v0[j]);
+        }
+        Some(out)
+    }
+
+    /// How many samples have a time at or before `time` (they are the oldest ones).
+    fn count_at_or_before(&self, time: f64) -> usize {
+        // Chronological index j is the (len - 1 - j)-th newest.
+        let (mut lo, mut hi) = (0, self.len);
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if self.back(self.len - 1 - mid).0 <= time {
+                lo = mid + 1;
+            } else {
+                hi = mid;
             }
         }
-        Some(Self::array(self.back(self.len - 1).1))
+        lo
     }
 }
 
@@ -124,5 +142,45 @@ mod tests {
         let v = d.at(0.001).unwrap();
         assert!((v[0] - 2.0).abs() < 1e-12 && (v[1] - 0.0).abs() < 1e-12);
         assert_eq!(d.at(0.1).unwrap(), [5.0, 0.0]);
+    }
+
+    /// The binary search reads what the scan from the newest read, on steps equal, unequal and
+    /// repeated (two samples at one time), for times before, between, on and after samples.
+    #[test]
+    fn the_search_finds_the_sample_a_scan_finds() {
+        fn scan<const N: usize>(d: &DelayLine<N>, time: f64) -> Option<[f64; N]> {
+            let (t_new, v_new) = d.back(0);
+            if time >= t_new {
+                return Some(DelayLine::<N>::array(v_new));
+            }
+            for i in 1..d.len {
+                let (t0, v0) = d.back(i);
+                if t0 <= time {
+                    let (t1, v1) = d.back(i - 1);
+                    let w = if t1 > t0 {
+                        (time - t0) / (t1 - t0)
+                    } else {
+                        1.0
+                    };
+                    let mut out = [0.0; N];
+                    for j in 0..N {
+                        out[j] = v0[j] + w * (v1[j] - v0[j]);
+                    }
+                    return Some(out);
+                }
+            }
+            Some(DelayLine::<N>::array(d.back(d.len - 1).1))
+        }
+        let mut d = DelayLine::<2>::new(37);
+        let mut t = 0.0;
+        for k in 0..200 {
+            // Steps of 0.25, 0.5 and 0 ms in turn; the ring wraps several times.
+            t += [2.5e-4, 5e-4, 0.0][k % 3];
+            d.push(t, [k as f64, (k as f64).sqrt()]);
+            for probe in 0..60 {
+                let at = t - 0.03 + probe as f64 * 6e-4;
+                assert_eq!(d.at(at), scan(&d, at), "k {k}, at {at}");
+            }
+        }
     }
 }
