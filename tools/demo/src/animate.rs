@@ -135,9 +135,15 @@ pub fn write_stride_figures(
     let plant = configured_plant(params)?;
     let figure = Figure::of(&plant);
     let mut strides = Vec::with_capacity(sets.len());
-    for set in sets {
-        let path = results_path(out, set);
-        match load_last_stride(&path, set, &figure) {
+    // Each results file read in parallel, the strides taken in order.
+    let loaded: Vec<Result<Stride>> = {
+        use rayon::prelude::*;
+        sets.par_iter()
+            .map(|set| load_last_stride(&results_path(out, set), set, &figure))
+            .collect()
+    };
+    for loaded in loaded {
+        match loaded {
             Ok(stride) => strides.push(stride),
             Err(e) if is_missing_column(&e) => {
                 eprintln!("legsim demo: warning: no stride animations: {e:#}");

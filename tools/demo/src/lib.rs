@@ -381,8 +381,13 @@ impl Analysis {
                 .collect();
             plot::gait_cycle_png(&options.out.join("gait_cycle_adapted.png"), &series)?;
         }
-        let opensim = export_opensim(options, self.animated().iter())?;
-        let stride_figures = animate::write_stride_figures(out, &self.animated(), &options.params)?;
+        // Independent: the OpenSim files beside the animations.
+        let animated = self.animated();
+        let (opensim, stride_figures) = rayon::join(
+            || export_opensim(options, animated.iter()),
+            || animate::write_stride_figures(out, &animated, &options.params),
+        );
+        let (opensim, stride_figures) = (opensim?, stride_figures?);
         Ok(Written {
             opensim,
             stride_figures,
@@ -460,7 +465,8 @@ fn export_opensim<'a>(
     ];
     params.extend(options.params.iter().cloned());
     let dir = options.out.join("opensim");
-    for set in sets {
+    let sets: Vec<&String> = sets.collect();
+    for set in &sets {
         let results = results_path(&options.out, set);
         if let Some(column) = opensim::missing_output(&results, &params)? {
             eprintln!(
@@ -469,8 +475,14 @@ fn export_opensim<'a>(
             );
             return Ok(None);
         }
-        opensim::export_run(&results, &params, &dir, set)
-            .with_context(|| format!("OpenSim export of set {set}"))?;
+    }
+    {
+        use rayon::prelude::*;
+        sets.par_iter().try_for_each(|set| {
+            opensim::export_run(&results_path(&options.out, set), &params, &dir, set)
+                .map(|_| ())
+                .with_context(|| format!("OpenSim export of set {set}"))
+        })?;
     }
     Ok(Some(dir))
 }
@@ -502,14 +514,26 @@ fn analyse_runs(
         reports: BTreeMap::new(),
     };
     let group = report::normative_group(&options.params);
+    let mut analysed = Vec::new();
     for run in simulate::runs(options)? {
-        let name = run.name.clone();
-        let path = results_path(&options.out, &name);
-        let paper_set = run.extra.is_empty();
-        if !paper_set && !options.simulated() && !path.is_file() {
+        let path = results_path(&options.out, &run.name);
+        if !run.extra.is_empty() && !options.simulated() && !path.is_file() {
             continue;
         }
-        let table = Table::read_csv(&path)?;
+        analysed.push((run, path));
+    }
+    // Read in parallel (each file tens of MB with the neuromuscular subject), analysed in order.
+    let tables: Vec<Result<Table>> = {
+        use rayon::prelude::*;
+        analysed
+            .par_iter()
+            .map(|(_, path)| Table::read_csv(path))
+            .collect()
+    };
+    for ((run, path), table) in analysed.into_iter().zip(tables) {
+        let name = run.name.clone();
+        let paper_set = run.extra.is_empty();
+        let table = table?;
         let phase_rms = beyond::phase_rms(&table, options.average_last);
         let walk = subject::Walk::of(&table, records.get(&name), phase_rms)?;
         let strides = walk.strides_complete;
