@@ -30,6 +30,7 @@ pub mod opensim;
 pub mod pack;
 pub mod plant_params;
 pub mod plot;
+pub mod protocol;
 pub mod report;
 pub mod shipped;
 pub mod simulate;

@@ -12,13 +12,9 @@ use legsim_cosim::{Coupling, RunOptions};
 use serde::Serialize;
 
 use super::beyond::variants_of;
+use super::protocol::Protocol;
 use super::subject::{self, Exposure};
-use super::{BELT_SPEED, BODY_HEIGHT, BODY_MASS, DemoOptions, STEP, STRIDE_PERIOD, results_path};
-
-/// Extra simulated time past the last stride, in strides, so that its closing heel strike (the
-/// wrap of `plant.gait_phase` that completes the stride) is recorded even with rounding of the
-/// phase.
-const CLOSING_MARGIN: f64 = 0.05;
+use super::{DemoOptions, STRIDE_PERIOD, results_path};
 
 /// One run of the demo: a tuned set, at first exposure or adapted, or a variant of a set.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,32 +118,17 @@ fn run_options(
     extra: &[String],
     user: &[String],
 ) -> RunOptions {
-    // The neuromuscular subject at the substep its gains were found with; a user's
-    // `plant.subject` (after these) selects the others at the plant's own.
-    let neuromuscular = subject::subject_code(user).ok() == Some(subject::NEUROMUSCULAR);
-    let mut params = if neuromuscular {
-        vec![
-            format!("plant.subject={}", subject::NEUROMUSCULAR),
-            format!("plant.max_substep={}", subject::SUBSTEP),
-        ]
-    } else {
-        vec![]
+    let mut params = subject_params(user);
+    let protocol = Protocol {
+        stride_period,
+        strides,
     };
-    params.extend([
-        format!("controller.stride_period={stride_period}"),
-        format!("plant.stride_period={stride_period}"),
-        format!("plant.belt_speed={BELT_SPEED}"),
-        format!("plant.body_mass={BODY_MASS}"),
-        format!("plant.body_height={BODY_HEIGHT}"),
-        // Stride-to-stride variability (seeded: the same run every time), so that the mean +-
-        // SD bands over the analysed strides mean what the paper's do.
-        "plant.variability=1".to_owned(),
-    ]);
+    params.extend(protocol.assignments());
     params.extend(extra.iter().cloned());
     params.extend(user.iter().cloned());
     RunOptions {
-        stop_time: Some((strides as f64 + CLOSING_MARGIN) * stride_period),
-        step: Some(STEP),
+        stop_time: Some(protocol.stop_time()),
+        step: Some(protocol.step()),
         params,
         parameter_set: Some(parameter_set_name(set)),
         record: None,
@@ -156,6 +137,20 @@ fn run_options(
         progress: false,
         echo_log: false,
         rollback: None,
+    }
+}
+
+/// The subject's parameters of a run whose user overrides are `user`: the neuromuscular
+/// subject at the substep its gains were found with; a user's `plant.subject` (after these)
+/// selects the others at the plant's own (none).
+pub fn subject_params(user: &[String]) -> Vec<String> {
+    if subject::subject_code(user).ok() == Some(subject::NEUROMUSCULAR) {
+        vec![
+            format!("plant.subject={}", subject::NEUROMUSCULAR),
+            format!("plant.max_substep={}", subject::SUBSTEP),
+        ]
+    } else {
+        vec![]
     }
 }
 

@@ -9,6 +9,7 @@ mod estimate;
 mod info;
 mod package;
 mod plant_server;
+mod protocol;
 mod run;
 mod subject;
 mod sweep;

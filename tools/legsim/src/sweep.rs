@@ -109,6 +109,11 @@ pub struct RunArgs {
     /// (--param, --parameter-set, --stop-time, --step, --average-last).
     #[arg(long)]
     pub restart: bool,
+    /// The runs' protocol: `auto` is the paper's, as `legsim demo` runs it (20 strides of 1.3
+    /// s at 0.7 m/s, the 68 kg subject, the plant's seeded variability; each parameter printed),
+    /// on the paper's treadmill, and the system's own defaults on any other system.
+    #[arg(long, value_enum, default_value_t = crate::protocol::Choice::Auto)]
+    pub protocol: crate::protocol::Choice,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -142,7 +147,7 @@ fn run_sweep(args: RunArgs) -> Result<()> {
             .map(|m| m.parse())
             .collect::<Result<Vec<Metric>>>()?
     };
-    let base = RunOptions {
+    let mut base = RunOptions {
         stop_time: args.stop_time,
         step: args.step,
         params: args.params,
@@ -154,6 +159,10 @@ fn run_sweep(args: RunArgs) -> Result<()> {
         rollback: None,
     };
     legsim_cosim::check_options(&base)?;
+    let package = legsim_cosim::Package::open(&system)
+        .with_context(|| format!("cannot open the system {}", system.display()))?;
+    crate::protocol::apply(args.protocol, &package, &mut base, "sweep")?;
+    drop(package);
     let sweep = Sweep {
         system,
         grid,

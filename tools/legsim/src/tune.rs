@@ -71,6 +71,10 @@ pub struct Args {
     /// Complete strides, counted from the end, the analysis averages over.
     #[arg(long, default_value_t = 15)]
     pub average_last: usize,
+    /// The runs' protocol: `auto` is the paper's, as `legsim demo` runs it, on the paper's
+    /// treadmill (each parameter printed), the system's own defaults on any other system.
+    #[arg(long, value_enum, default_value_t = crate::protocol::Choice::Auto)]
+    pub protocol: crate::protocol::Choice,
     /// Nelder-Mead iterations at most (0..=10000; 0 evaluates the start only).
     #[arg(long, default_value_t = 40)]
     pub max_iters: u64,
@@ -208,6 +212,8 @@ pub fn run(args: Args) -> Result<()> {
     legsim_cosim::check_options(&tune.base)?;
     let package = Package::open(&args.system)
         .with_context(|| format!("cannot open the system {}", args.system.display()))?;
+    let mut tune = tune;
+    crate::protocol::apply(args.protocol, &package, &mut tune.base, "tune")?;
     tuned::check_names(&tune, &package)?;
     tune_paths(&args, &tune).check()?;
     std::fs::create_dir_all(&args.out)

@@ -552,3 +552,65 @@ fn a_tuned_value_on_its_bound_is_reported() {
         "{stdout}"
     );
 }
+
+/// One protocol (issue 33, item 2): a one-point sweep of set B on the demo's own treadmill
+/// runs what the demo runs (the paper's protocol by default, printed with each parameter), so
+/// its push-off power equals the demo's to the bit; `--protocol none` runs the system's own
+/// defaults, which differ.
+#[test]
+fn a_sweep_point_of_set_b_is_the_demos_run_of_set_b() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("demo");
+    let demo = out.to_str().unwrap();
+    ok(&legsim(&[
+        "demo",
+        "--no-build",
+        "--paper-only",
+        "--set",
+        "B",
+        "--out",
+        demo,
+    ]));
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let demo_power = summary["sets"]["B"]["power"]["peak_push_off_w"]
+        .as_f64()
+        .unwrap();
+    let ssp = out.join("treadmill.ssp");
+    let sweep_power = |protocol: &str| {
+        let runs = dir.path().join(format!("runs_{protocol}.csv"));
+        let o = legsim(&[
+            "sweep",
+            ssp.to_str().unwrap(),
+            "--parameter-set",
+            "B_tuned",
+            "--grid",
+            "controller.beta=0.166",
+            "--protocol",
+            protocol,
+            "--out",
+            runs.to_str().unwrap(),
+        ]);
+        let e = ok(&o);
+        let mut r = csv::Reader::from_path(&runs).unwrap();
+        let header = r.headers().unwrap().clone();
+        let column = header
+            .iter()
+            .position(|h| h == "peak_push_off_power_w")
+            .unwrap();
+        let row = r.records().next().unwrap().unwrap();
+        (row[column].parse::<f64>().unwrap(), e)
+    };
+    let (power, said) = sweep_power("auto");
+    assert_eq!(power, demo_power, "the sweep's B against the demo's");
+    assert!(
+        said.contains("the paper's protocol") && said.contains("plant.variability=1"),
+        "{said}"
+    );
+    let (own, said) = sweep_power("none");
+    assert!(!said.contains("the paper's protocol"), "{said}");
+    assert_ne!(
+        own, demo_power,
+        "the system's own defaults are another protocol"
+    );
+}

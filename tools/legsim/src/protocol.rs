@@ -1,0 +1,61 @@
+//! `--protocol` of `legsim sweep` and `legsim tune`: the paper's treadmill protocol
+//! (`legsim_demo::protocol`, the demo's) applied to the paper's treadmill by default, so that a
+//! sweep point or a tuned set runs what the demo runs; `none` runs the system's own defaults.
+
+use anyhow::Result;
+use legsim_cosim::{Package, RunOptions};
+use legsim_demo::protocol::{self, Protocol};
+
+/// Which protocol a sweep or a tuning runs.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Choice {
+    /// The paper's on the paper's treadmill (a `controller` and a `plant` of the shipped
+    /// FMUs), the system's own otherwise.
+    Auto,
+    /// The paper's (the system must have the treadmill's `controller` and `plant`).
+    Paper,
+    /// The system's own defaults and the command's options only.
+    None,
+}
+
+/// Applies the protocol `choice` resolves to on `system` to `base`: its parameters before the
+/// command's `--param` (which win), its stop time and step unless given; says so on stderr,
+/// naming every parameter and where it comes from.
+pub fn apply(
+    choice: Choice,
+    package: &Package,
+    base: &mut RunOptions,
+    command: &str,
+) -> Result<()> {
+    let treadmill = protocol::is_treadmill(&package.structure);
+    let paper = match choice {
+        Choice::Auto => treadmill,
+        Choice::Paper if !treadmill => anyhow::bail!(
+            "--protocol paper: the system has no `controller` (ImpedanceController.fmu) and \
+             `plant` (ProsthesisPlant.fmu) for the paper's parameters"
+        ),
+        Choice::Paper => true,
+        Choice::None => false,
+    };
+    if !paper {
+        return Ok(());
+    }
+    let p = Protocol::PAPER;
+    let mut params = legsim_demo::simulate::subject_params(&base.params);
+    let applied = p.params();
+    params.extend(applied.iter().map(|a| a.assignment.clone()));
+    params.extend(base.params.iter().cloned());
+    base.params = params;
+    base.stop_time = base.stop_time.or(Some(p.stop_time()));
+    base.step = base.step.or(Some(p.step()));
+    eprintln!(
+        "legsim {command}: the paper's protocol, as legsim demo runs it (--protocol none for the \
+         system's own): stop time {} s, step {} s, and before the command's own parameters:",
+        base.stop_time.unwrap_or_default(),
+        base.step.unwrap_or_default()
+    );
+    for a in &applied {
+        eprintln!("  {}   ({})", a.assignment, a.source);
+    }
+    Ok(())
+}
