@@ -14,6 +14,8 @@ fmi2Terminated true; FMI 3.0: terminateSimulation). fmpy then records one more r
 fmi2LastSuccessfulTime (FMI 2.0) or the step's end (FMI 3.0), and stops; `legsim run` must do
 the same, exit 0 and say which instance ended the run and when.
 
+Each runs the same inside an SSP system (an unpacked directory and an .ssp archive) as alone.
+
 Not here yet (issue 29): Feedthrough (types other than Float64, Int32, Boolean, String),
 StateSpace (arrays) and Clocks.
 """
@@ -80,3 +82,57 @@ def test_equal_to_fmpy(legsim, tmp_path, version, model):
     if model == "Stair":
         assert "instance 'Stair' ended the simulation at t = 9 s" in run.stderr, run.stderr
         assert ours["time"][-1] == 9.0
+
+
+SSD = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    version="1.0" name="reference">
+  <ssd:System name="reference">
+    <ssd:Elements>
+      <ssd:Component name="{model}" source="resources/{model}.fmu"
+          type="application/x-fmu-sharedlibrary"/>
+    </ssd:Elements>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="{start}" stopTime="{stop}"/>
+</ssd:SystemStructureDescription>
+"""
+
+
+@pytest.mark.parametrize("version,model", RUNS, ids=[f"{v}-{m}" for v, m in RUNS])
+def test_inside_an_ssp_as_alone(legsim, tmp_path, version, model):
+    """Each Reference FMU as the one component of an SSP system (an unpacked SSP directory and
+    the same as an .ssp archive), its DefaultExperiment the FMU's: the results equal, byte for
+    byte, those of the FMU run alone (which test_equal_to_fmpy holds equal to fmpy's)."""
+    import shutil
+    import zipfile
+
+    fmpy = pytest.importorskip("fmpy")
+    fmu = reference_fmu(version, model)
+    experiment = fmpy.read_model_description(str(fmu)).defaultExperiment
+    start = float(experiment.startTime) if experiment and experiment.startTime else 0.0
+    stop = float(experiment.stopTime)
+    step = float(experiment.stepSize) if experiment and experiment.stepSize else None
+    if step is None:
+        step = float(fmpy.util.auto_interval(stop - start))
+    system = tmp_path / "system"
+    (system / "resources").mkdir(parents=True)
+    shutil.copy(fmu, system / "resources" / f"{model}.fmu")
+    (system / "SystemStructure.ssd").write_text(SSD.format(model=model, start=start, stop=stop))
+    archive = tmp_path / "system.ssp"
+    with zipfile.ZipFile(archive, "w") as z:
+        for path in system.rglob("*"):
+            z.write(path, path.relative_to(system))
+
+    def run(target, name):
+        out = tmp_path / f"{name}.csv"
+        r = subprocess.run([str(legsim), "run", str(target), "--step", repr(step),
+                            "--out", str(out)], capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+        return out.read_bytes(), r.stderr
+
+    alone, _ = run(fmu, "alone")
+    for target, name in [(system, "directory"), (archive, "archive")]:
+        inside, said = run(target, name)
+        assert inside == alone, f"{model} in an SSP {name} differs from the FMU alone"
+        if model == "Stair":
+            assert "instance 'Stair' ended the simulation at t = 9 s" in said, said
