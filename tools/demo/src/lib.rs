@@ -368,19 +368,41 @@ impl Analysis {
         };
         write_summary(&written.summary, options, self)?;
         export::write_gait_cycle_csv(&written.gait_cycle_csv, &self.cycles)?;
+        let normative = Some(plot::Normative {
+            group: report::normative_group(&options.params),
+            body_mass: BODY_MASS,
+        });
+        let foot_off = |summaries: &Summaries, set: &str| {
+            summaries
+                .get(set)
+                .and_then(|s| s.plant_report.as_ref())
+                .and_then(|r| r.foot_off_percent)
+        };
         let series: Vec<plot::Series> = self
             .cycles
             .iter()
-            .map(|(set, cycle)| plot::Series { set, cycle })
+            .map(|(set, cycle)| plot::Series {
+                set,
+                cycle,
+                foot_off: foot_off(&self.summaries, set),
+            })
             .collect();
-        plot::gait_cycle_png(&written.gait_cycle_png, &series)?;
+        plot::gait_cycle_png(&written.gait_cycle_png, &series, normative)?;
         if !self.adapted_cycles.is_empty() {
             let series: Vec<plot::Series> = self
                 .adapted_cycles
                 .iter()
-                .map(|(set, cycle)| plot::Series { set, cycle })
+                .map(|(set, cycle)| plot::Series {
+                    set,
+                    cycle,
+                    foot_off: foot_off(&self.adapted, set),
+                })
                 .collect();
-            plot::gait_cycle_png(&options.out.join("gait_cycle_adapted.png"), &series)?;
+            plot::gait_cycle_png(
+                &options.out.join("gait_cycle_adapted.png"),
+                &series,
+                normative,
+            )?;
         }
         // Independent: the OpenSim files beside the animations.
         let animated = self.animated();

@@ -1,5 +1,9 @@
 //! `gait_cycle.png`: ankle angle, torque and power over the gait cycle, mean ± SD per set, the
-//! layout of the paper's results figure.
+//! layout of the paper's results figure; behind them the normative band (Schwartz et al. 2008,
+//! mean ± SD of the speed group the report compares with, the kinetics times the body mass),
+//! each set's measured foot-off (a short solid tick in its colour at the bottom of each panel)
+//! and, dotted, the controller's own section ends and `stance_end` (the paper's phases, not
+//! the simulated gait's events).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -9,13 +13,14 @@ use legsim_sweep::png::Area;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 
+use legsim_gait::normative::{AnkleQuantity, NormativeCurve, SpeedGroup, schwartz2008};
 use legsim_gait::{Curve, GaitCycle, POINTS};
 
 /// Where Debian's fonts-dejavu-core puts its sans face; `LEGSIM_FONT` overrides it.
 pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 const FONT_FAMILY: &str = "sans-serif";
 const SIZE: (u32, u32) = (1800, 600);
-/// Equilibrium switches and toe-off, in % of the gait cycle.
+/// The controller's section ends (13 %, 40 %) and `stance_end` (63 %), in % of its phase.
 const MARKERS: [f64; 3] = [13.0, 40.0, 63.0];
 
 /// One set's curves as the figure draws them.
@@ -24,6 +29,18 @@ pub struct Series<'a> {
     pub set: &'a str,
     /// Its analysed gait cycle.
     pub cycle: &'a GaitCycle,
+    /// Its measured foot-off (% of the gait cycle), if known.
+    pub foot_off: Option<f64>,
+}
+
+/// The normative gait drawn behind the sets: its speed group and the body mass its kinetics
+/// (per kg) are scaled by.
+#[derive(Debug, Clone, Copy)]
+pub struct Normative {
+    /// The speed group (the report's: matched to the belt speed, or the plant's pattern).
+    pub group: SpeedGroup,
+    /// kg.
+    pub body_mass: f64,
 }
 
 struct Panel {
@@ -31,6 +48,10 @@ struct Panel {
     y_label: &'static str,
     curve: fn(&GaitCycle) -> &Curve,
     scale: f64,
+    quantity: AnkleQuantity,
+    /// The normative quantity's factor to the panel's unit: 1 for the angle (deg), the body
+    /// mass for the kinetics.
+    per_kg: bool,
 }
 
 const PANELS: [Panel; 3] = [
@@ -39,20 +60,63 @@ const PANELS: [Panel; 3] = [
         y_label: "angle (deg), + dorsiflexion",
         curve: |c| &c.angle,
         scale: 180.0 / std::f64::consts::PI,
+        quantity: AnkleQuantity::Angle,
+        per_kg: false,
     },
     Panel {
         title: "Ankle torque",
         y_label: "torque (N.m), + plantarflexor",
         curve: |c| &c.torque,
         scale: 1.0,
+        quantity: AnkleQuantity::Moment,
+        per_kg: true,
     },
     Panel {
         title: "Ankle power",
         y_label: "power (W), + generation",
         curve: |c| &c.power,
         scale: 1.0,
+        quantity: AnkleQuantity::Power,
+        per_kg: true,
     },
 ];
+
+/// A normative band on the figure's grid, in the panel's units.
+struct Band {
+    label: String,
+    mean: Vec<(f64, f64)>,
+    outline: Vec<(f64, f64)>,
+    range: (f64, f64),
+}
+
+fn normative_band(panel: &Panel, n: &Normative) -> Result<Band> {
+    let curve: NormativeCurve = schwartz2008(n.group, panel.quantity)?;
+    let factor = if panel.per_kg { n.body_mass } else { 1.0 };
+    let at = |k: usize| {
+        (
+            curve.gait_fraction[k] * 100.0,
+            curve.mean[k] * factor,
+            curve.sd[k] * factor,
+        )
+    };
+    let points: Vec<(f64, f64, f64)> = (0..curve.mean.len()).map(at).collect();
+    let upper = points.iter().map(|&(x, m, s)| (x, m + s));
+    let lower = points.iter().rev().map(|&(x, m, s)| (x, m - s));
+    let lo = points
+        .iter()
+        .map(|&(_, m, s)| m - s)
+        .fold(f64::INFINITY, f64::min);
+    let hi = points
+        .iter()
+        .map(|&(_, m, s)| m + s)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok(Band {
+        label: format!("Schwartz 2008 {} (mean ± SD)", n.group.name()),
+        mean: points.iter().map(|&(x, m, _)| (x, m)).collect(),
+        outline: upper.chain(lower).collect(),
+        range: (lo, hi),
+    })
+}
 
 /// The font the figures use: `LEGSIM_FONT` if set, else [`DEFAULT_FONT`].
 pub fn font_path() -> PathBuf {
@@ -100,21 +164,33 @@ pub fn colour(index: usize) -> RGBColor {
     PALETTE[index % PALETTE.len()]
 }
 
-/// Write the three-panel figure to `path` (PNG, replaced whole or left as it was).
-pub fn gait_cycle_png(path: &Path, series: &[Series]) -> Result<()> {
+/// Write the three-panel figure to `path` (PNG, replaced whole or left as it was), the
+/// normative band behind the sets when `normative` is given.
+pub fn gait_cycle_png(path: &Path, series: &[Series], normative: Option<Normative>) -> Result<()> {
     register_font_file(&font_path())?;
-    legsim_sweep::png::write_atomic(path, SIZE, |root| draw(root, series))
+    let bands = match normative {
+        Some(n) => Some(
+            PANELS
+                .iter()
+                .map(|p| normative_band(p, &n))
+                .collect::<Result<Vec<Band>>>()?,
+        ),
+        None => None,
+    };
+    legsim_sweep::png::write_atomic(path, SIZE, |root| draw(root, series, bands.as_deref()))
 }
 
-fn draw(root: &Area, series: &[Series]) -> Result<()> {
+fn draw(root: &Area, series: &[Series], bands: Option<&[Band]>) -> Result<()> {
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
-    let title = "Treadmill experiment in co-simulation: mean ± SD over the last strides \
-                 (dotted: foot-drop 13 %, heel-off 40 %, toe-off 63 %)";
+    let title = "Treadmill experiment in co-simulation: mean ± SD over the last strides (ticks: \
+                 each set's measured foot-off; dotted: the controller's section ends 13 %, 40 % \
+                 and stance_end 63 %)";
     let root = root
-        .titled(title, (FONT_FAMILY, 26))
+        .titled(title, (FONT_FAMILY, 22))
         .map_err(|e| anyhow!("{e}"))?;
-    for (area, panel) in root.split_evenly((1, 3)).iter().zip(&PANELS) {
-        draw_panel(area, panel, series).map_err(|e| anyhow!("{e}"))?;
+    for (k, (area, panel)) in root.split_evenly((1, 3)).iter().zip(&PANELS).enumerate() {
+        let band = bands.map(|b| &b[k]);
+        draw_panel(area, panel, series, band).map_err(|e| anyhow!("{e}"))?;
     }
     Ok(())
 }
@@ -123,8 +199,14 @@ fn draw_panel(
     area: &Area,
     panel: &Panel,
     series: &[Series],
+    normative: Option<&Band>,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let (lo, hi) = y_range(panel, series);
+    let (mut lo, mut hi) = y_range(panel, series);
+    if let Some(b) = normative {
+        let span = (hi - lo).max(1e-6);
+        lo = lo.min(b.range.0 - 0.04 * span);
+        hi = hi.max(b.range.1 + 0.04 * span);
+    }
     let mut chart = ChartBuilder::on(area)
         .caption(panel.title, (FONT_FAMILY, 22))
         .margin(12)
@@ -155,6 +237,34 @@ fn draw_panel(
         vec![(0.0, 0.0), (100.0, 0.0)],
         BLACK.mix(0.3),
     )))?;
+    if let Some(b) = normative {
+        let grey = RGBColor(120, 120, 120);
+        chart.draw_series(std::iter::once(Polygon::new(
+            b.outline.clone(),
+            grey.mix(0.16).filled(),
+        )))?;
+        chart
+            .draw_series(DashedLineSeries::new(
+                b.mean.clone(),
+                8,
+                4,
+                grey.stroke_width(2),
+            ))?
+            .label(b.label.clone())
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 5), (x + 24, y + 5)], grey.mix(0.3).filled())
+            });
+    }
+    // Each set's measured foot-off: a tick from the panel's floor, an eighth of its height.
+    let tick = (hi - lo) / 8.0;
+    for (i, s) in series.iter().enumerate() {
+        if let Some(x) = s.foot_off {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vec![(x, lo), (x, lo + tick)],
+                colour(i).stroke_width(3),
+            )))?;
+        }
+    }
     for (i, s) in series.iter().enumerate() {
         let curve = (panel.curve)(s.cycle);
         let colour = colour(i);
@@ -246,12 +356,18 @@ mod tests {
                 Series {
                     set: "A",
                     cycle: &a,
+                    foot_off: Some(60.0),
                 },
                 Series {
                     set: "B",
                     cycle: &b,
+                    foot_off: None,
                 },
             ],
+            Some(Normative {
+                group: SpeedGroup::Slow,
+                body_mass: 68.0,
+            }),
         )
         .unwrap();
         let bytes = std::fs::read(&path).unwrap();

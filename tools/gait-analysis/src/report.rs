@@ -169,6 +169,10 @@ pub struct PlantReport {
     pub normative: NormativeReport,
     /// Humps of the mean `plant.grf_y` in body weights; `None` if not recorded.
     pub vertical_grf_bw: Option<GrfHumps>,
+    /// When the prosthetic foot leaves the belt (% of the gait cycle): the first sample past
+    /// 30 % of each analysed stride at which `plant.grf_y` is below the 20 N event threshold,
+    /// averaged over the strides; `None` without the column or when a stride has none.
+    pub foot_off_percent: Option<f64>,
     /// Stops and drive envelope, over the samples of the analysed strides.
     pub limits: Limits,
     /// The whole body (the neuromuscular subject's outputs); `None` without them.
@@ -219,12 +223,29 @@ pub fn plant_report<T: Columns + ?Sized>(
             Some(_) => Some(grf_humps(&scaled(col::GRF_Y, subject.weight_n())?)),
             None => None,
         },
+        foot_off_percent: table
+            .column(col::GRF_Y)
+            .and_then(|grf| foot_off_percent(phase, grf, used)),
         limits: limits(
             table.column(col::STOP_TORQUE).map(samples).as_deref(),
             table.column(col::DRIVE_LIMITED).map(samples).as_deref(),
         ),
         body: crate::body_report::body_report(table, used, subject.weight_n()),
     })
+}
+
+/// Vertical force (N) below which the foot is off the belt: the events' threshold.
+const FOOT_OFF_FORCE: f64 = 20.0;
+
+/// The mean gait phase (%) at which the foot leaves the belt in `strides` (see
+/// [`PlantReport::foot_off_percent`]).
+fn foot_off_percent(phase: &[f64], grf: &[f64], strides: &[Stride]) -> Option<f64> {
+    let mut sum = 0.0;
+    for s in strides {
+        let off = (s.start..s.end).find(|&i| phase[i] > 0.3 && grf[i] < FOOT_OFF_FORCE)?;
+        sum += phase[off] * 100.0;
+    }
+    (!strides.is_empty()).then(|| sum / strides.len() as f64)
 }
 
 /// The samples of `strides` (each from its heel strike up to, not including, the next).
@@ -352,6 +373,15 @@ mod tests {
         assert_eq!(r.limits.peak_stop_torque_nm, Some(7.5));
         let drive = r.limits.drive_limited_percent.unwrap();
         assert!((drive - 5.0).abs() < 0.2, "{drive}");
+        // The foot is off where the synthetic swing starts, at 62 % (to the sample).
+        let off = r.foot_off_percent.unwrap();
+        assert!((off - 62.0).abs() < 0.2, "{off}");
+        assert_eq!(
+            plant_report(&table_with(false), 15, SUBJECT, SpeedGroup::VerySlow)
+                .unwrap()
+                .foot_off_percent,
+            None
+        );
         assert_eq!(r.normative.speed_group, SpeedGroup::VerySlow);
         assert_eq!(r.normative.angle_deg.points, 51);
         assert!(r.normative.moment_n_m_per_kg.rms_difference > 0.0);
