@@ -62,13 +62,15 @@ const MIN_FRAMES: usize = 25;
 const MAX_FRAMES: usize = 50;
 const GIF_SIZE: (u32, u32) = (560, 640);
 /// The rows of `stride_phases.png`: % of the stride and the event of a typical gait there
-/// (heel strike, loading response, mid-stance, push-off, toe-off, mid-swing).
+/// (heel strike, loading response, mid-stance, push-off, toe-off, mid-swing); each cell says
+/// whether the simulated foot is on the belt then (its own events need not be the typical
+/// ones: the prescribed limb's foot leaves the belt at 56-57 %).
 pub const GRID_PHASES: [(f64, &str); 6] = [
     (0.0, "heel strike"),
     (15.0, "loading"),
     (30.0, "mid-stance"),
     (50.0, "push-off"),
-    (60.0, "toe-off"),
+    (60.0, "typical toe-off"),
     (75.0, "mid-swing"),
 ];
 const CELL: (u32, u32) = (300, 300);
@@ -862,8 +864,13 @@ fn draw_phase_grid(root: &Area, strides: &[Stride], view: &View) -> Result<()> {
 /// One cell of the grid: the figure, and the sample's torque in the corner.
 fn draw_cell(cell: &Area, stride: &Stride, sample: &Sample, view: &View) -> Result<()> {
     draw_pose(cell, stride, sample, view, 11)?;
+    let contact = match sample.grf_y {
+        Some(f) if f > STANCE_FORCE => "   stance",
+        Some(_) => "   swing",
+        None => "",
+    };
     let label = format!(
-        "{:.0} %   {} N.m",
+        "{:.0} %   {} N.m{contact}",
         sample.phase * 100.0,
         signed_newton_metres(sample.torque)
     );
