@@ -37,6 +37,17 @@ pub struct Args {
     /// For an SSP: also list every parameter value of every parameter set.
     #[arg(long)]
     pub parameters: bool,
+    /// For an FMU: check it against the contract's variables of a controller or a plant
+    /// (CONTRACT.md): each present with its causality and unit, or what is missing or differs.
+    #[arg(long, value_enum)]
+    pub role: Option<Role>,
+}
+
+/// The contract an FMU is checked against (`--role`).
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Controller,
+    Plant,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -46,6 +57,9 @@ pub fn run(args: Args) -> Result<()> {
         .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
     if is_fmu {
         let fmu = read_fmu(&args.file)?;
+        if let Some(role) = args.role {
+            return report_role(&fmu, role, args.json);
+        }
         if args.json {
             println!("{}", serde_json::to_string_pretty(&fmu)?);
         } else {
@@ -58,6 +72,56 @@ pub fn run(args: Args) -> Result<()> {
         } else {
             print!("{}", shown_as_text(&ssp_text(&ssp, args.parameters)));
         }
+    }
+    Ok(())
+}
+
+/// `legsim info X.fmu --role R`: the FMU against the contract's variables of role `R`; exits
+/// non-zero when one is missing or differs.
+fn report_role(fmu: &FmuInfo, role: Role, json: bool) -> Result<()> {
+    let (contract, what) = match role {
+        Role::Controller => (crate::contract::controller(), "controller"),
+        Role::Plant => (crate::contract::plant(), "plant"),
+    };
+    let variables: Vec<(String, String, Option<String>)> = fmu
+        .variables
+        .iter()
+        .map(|v| (v.name.clone(), v.causality.clone(), v.unit.clone()))
+        .collect();
+    let checks = crate::contract::check(&contract, &variables);
+    let failing = checks.iter().filter(|c| c.status != "ok").count();
+    if json {
+        println!("{}", serde_json::to_string_pretty(&checks)?);
+    } else {
+        let rows: Vec<[String; 4]> = checks
+            .iter()
+            .map(|c| {
+                [
+                    c.name.to_owned(),
+                    c.causality.to_owned(),
+                    c.unit.unwrap_or("-").to_owned(),
+                    c.status.clone(),
+                ]
+            })
+            .collect();
+        print!(
+            "{}",
+            shown_as_text(&format!(
+                "{} ({}) against the contract of a {what} (CONTRACT.md):\n{}",
+                fmu.model_name,
+                fmu.fmi_version,
+                table(
+                    &["contract variable", "causality", "unit", "this FMU"],
+                    &rows
+                )
+            ))
+        );
+    }
+    if failing > 0 {
+        bail!(
+            "{failing} of the {what} contract's {} variables are missing or differ",
+            checks.len()
+        );
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod contract;
 mod demo;
 mod device;
 mod estimate;

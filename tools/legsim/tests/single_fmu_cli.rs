@@ -379,3 +379,42 @@ fn fmi3_bad_string_values_are_refused_by_name() {
         "{err}"
     );
 }
+
+/// `legsim info --role` (issue 33, item 6): the shipped FMUs meet their contracts in full (the
+/// contract table and the declarations agree); a partner's controller under its own names is
+/// told what is missing, by name, with a non-zero exit; a plant checked as a controller fails.
+#[test]
+fn info_checks_an_fmu_against_its_role() {
+    let [controller, plant] = harness::treadmill_fmus();
+    let info = |fmu: &Path, role: &str| {
+        Command::new(env!("CARGO_BIN_EXE_legsim"))
+            .args(["info", fmu.to_str().unwrap(), "--role", role])
+            .output()
+            .unwrap()
+    };
+    for (fmu, role) in [(&controller, "controller"), (&plant, "plant")] {
+        let o = info(fmu, role);
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            o.status.success(),
+            "{role}: {text}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert!(
+            text.contains("ankle_torque") && !text.contains("missing"),
+            "{text}"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let partner = harness::partner_controller_fmu(dir.path());
+    let o = info(&partner, "controller");
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(!o.status.success(), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("heel_force"))
+        .unwrap();
+    assert!(line.contains("missing"), "{line}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing or differ"));
+    assert!(!info(&plant, "controller").status.success());
+}

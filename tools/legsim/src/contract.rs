@@ -1,0 +1,157 @@
+//! The contract's variables (CONTRACT.md, "ImpedanceController" and "ProsthesisPlant"): what a
+//! controller or a plant must provide to run in the treadmill system, the demo, the sweeps and
+//! the device runtime under these names, and `legsim info --role` checks an FMU against.
+
+use serde::Serialize;
+
+/// One variable of the contract.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Entry {
+    pub name: &'static str,
+    /// FMI causality: `input`, `output` or `parameter`.
+    pub causality: &'static str,
+    /// The unit (`None`: dimensionless or not fixed by the contract).
+    pub unit: Option<&'static str>,
+    /// What the closed loop needs it for (empty: a parameter the tools set).
+    pub role: &'static str,
+}
+
+const fn entry(
+    name: &'static str,
+    causality: &'static str,
+    unit: Option<&'static str>,
+    role: &'static str,
+) -> Entry {
+    Entry {
+        name,
+        causality,
+        unit,
+        role,
+    }
+}
+
+/// The controller's contract (its arrays element by element).
+pub fn controller() -> Vec<Entry> {
+    let mut v = vec![
+        entry("ankle_angle", "input", Some("rad"), "from the plant"),
+        entry("ankle_velocity", "input", Some("rad/s"), "from the plant"),
+        entry(
+            "heel_force",
+            "input",
+            Some("N"),
+            "from the plant: heel strike",
+        ),
+        entry(
+            "thigh_angle",
+            "input",
+            Some("rad"),
+            "from the plant (state-based phase)",
+        ),
+        entry("ankle_torque", "output", Some("N.m"), "to the plant"),
+        entry("phase", "output", None, "recorded: the gait phase s"),
+        entry("stiffness", "output", Some("N.m/rad"), "recorded"),
+        entry("damping", "output", Some("N.m.s/rad"), "recorded"),
+        entry("theta_eq", "output", Some("rad"), "recorded"),
+    ];
+    const K: [&str; 9] = [
+        "k[0]", "k[1]", "k[2]", "k[3]", "k[4]", "k[5]", "k[6]", "k[7]", "k[8]",
+    ];
+    const D: [&str; 9] = [
+        "d[0]", "d[1]", "d[2]", "d[3]", "d[4]", "d[5]", "d[6]", "d[7]", "d[8]",
+    ];
+    v.extend(K.map(|n| entry(n, "parameter", Some("N.m/rad"), "")));
+    v.extend(D.map(|n| entry(n, "parameter", Some("N.m.s/rad"), "")));
+    v.extend([
+        entry("stance_end", "parameter", None, ""),
+        entry("n_sections", "parameter", None, ""),
+        entry("section_end[0]", "parameter", None, ""),
+        entry("section_end[1]", "parameter", None, ""),
+        entry("section_end[2]", "parameter", None, ""),
+        entry("theta_eq[0]", "parameter", Some("rad"), ""),
+        entry("theta_eq[1]", "parameter", Some("rad"), ""),
+        entry("theta_eq[2]", "parameter", Some("rad"), ""),
+        entry("theta_eq[3]", "parameter", Some("rad"), ""),
+        entry("alpha", "parameter", None, ""),
+        entry("beta", "parameter", None, ""),
+        entry("gamma", "parameter", Some("N.m/rad"), ""),
+        entry(
+            "stride_period",
+            "parameter",
+            Some("s"),
+            "the synchronisation sets it",
+        ),
+        entry("heel_strike_threshold", "parameter", Some("N"), ""),
+        entry("torque_limit", "parameter", Some("N.m"), ""),
+        entry("eq_blend", "parameter", None, ""),
+        entry("phase_mode", "parameter", None, ""),
+    ]);
+    v
+}
+
+/// The plant's contract.
+pub fn plant() -> Vec<Entry> {
+    vec![
+        entry("ankle_torque", "input", Some("N.m"), "from the controller"),
+        entry("ankle_angle", "output", Some("rad"), "to the controller"),
+        entry(
+            "ankle_velocity",
+            "output",
+            Some("rad/s"),
+            "to the controller",
+        ),
+        entry("heel_force", "output", Some("N"), "to the controller"),
+        entry("thigh_angle", "output", Some("rad"), "to the controller"),
+        entry("toe_force", "output", Some("N"), "analysis, OpenSim export"),
+        entry("grf_x", "output", Some("N"), "analysis, OpenSim export"),
+        entry("grf_y", "output", Some("N"), "analysis: events, GRF humps"),
+        entry("ankle_power", "output", Some("W"), "analysis"),
+        entry("applied_torque", "output", Some("N.m"), "analysis"),
+        entry("foot_clearance", "output", Some("m"), "analysis"),
+        entry("gait_phase", "output", None, "analysis: strides"),
+        entry("belt_speed", "parameter", Some("m/s"), "the protocol"),
+        entry("body_mass", "parameter", Some("kg"), "the protocol"),
+        entry("body_height", "parameter", Some("m"), "the protocol"),
+        entry("stride_period", "parameter", Some("s"), "the protocol"),
+        entry("limb_length_offset", "parameter", Some("m"), ""),
+        entry("subject", "parameter", None, ""),
+    ]
+}
+
+/// How an FMU's variable meets one contract entry.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Check {
+    pub name: &'static str,
+    pub causality: &'static str,
+    pub unit: Option<&'static str>,
+    pub role: &'static str,
+    /// `ok`, `missing`, or what differs.
+    pub status: String,
+}
+
+/// Each entry of `contract` against the FMU's variables `(name, causality, unit)`.
+pub fn check(contract: &[Entry], variables: &[(String, String, Option<String>)]) -> Vec<Check> {
+    contract
+        .iter()
+        .map(|e| {
+            let status = match variables.iter().find(|(n, _, _)| n == e.name) {
+                None => "missing".to_owned(),
+                Some((_, causality, _)) if causality != e.causality => {
+                    format!("is {causality}, the contract's is {}", e.causality)
+                }
+                Some((_, _, unit)) if e.unit.is_some() && unit.as_deref() != e.unit => format!(
+                    "unit {}, the contract's is {} (a mapping converts it: legsim device --map)",
+                    unit.as_deref().unwrap_or("none"),
+                    e.unit.unwrap_or("none")
+                ),
+                Some(_) => "ok".to_owned(),
+            };
+            Check {
+                name: e.name,
+                causality: e.causality,
+                unit: e.unit,
+                role: e.role,
+                status,
+            }
+        })
+        .collect()
+}
