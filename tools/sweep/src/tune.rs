@@ -390,8 +390,11 @@ impl Tune {
                 bail!("--tune {}: the parameter is tuned twice", b.name);
             }
         }
-        if self.tolerance.is_nan() || self.tolerance < 0.0 {
-            bail!("the tolerance must be >= 0");
+        if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
+            bail!(
+                "--tolerance {}: must be finite and >= 0 (0: stop only at --max-iters)",
+                self.tolerance
+            );
         }
         Ok(())
     }
