@@ -155,3 +155,86 @@ pub fn check(contract: &[Entry], variables: &[(String, String, Option<String>)])
         })
         .collect()
 }
+
+/// The contract as a markdown document (docs/CONTRACT.md is this, checked by a test).
+pub fn markdown() -> String {
+    let mut out = String::from(
+        "# The contract of the treadmill system\n\n\
+         What a controller or a plant FMU must declare to run in the treadmill system, `legsim \
+         demo`, `sweep`, `tune` and `legsim device` under these names (another lab's FMU under \
+         other names or units runs in the device runtime through a mapping: tools/device/README.md, \
+         *Another lab's controller*). `legsim info X.fmu --role controller|plant` checks an FMU \
+         against it. Generated from tools/legsim/src/contract.rs; a test keeps the two equal and \
+         the shipped FMUs meeting it.\n\n\
+         Conventions: SI units; the ankle angle dorsiflexion positive, 0 with the sole \
+         perpendicular to the shank; the ankle torque plantarflexor positive (it decreases the \
+         angle).\n",
+    );
+    for (title, entries) in [
+        ("ImpedanceController", controller()),
+        ("ProsthesisPlant", plant()),
+    ] {
+        out.push_str(&format!(
+            "\n## {title}\n\n| name | causality | unit | in the loop |\n|---|---|---|---|\n"
+        ));
+        for e in entries {
+            out.push_str(&format!(
+                "| `{}` | {} | {} | {} |\n",
+                e.name,
+                e.causality,
+                e.unit.unwrap_or("-"),
+                if e.role.is_empty() { "-" } else { e.role }
+            ));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// docs/CONTRACT.md is the table above (`UPDATE_CONTRACT=1` rewrites it).
+    #[test]
+    fn the_documented_contract_is_the_checked_one() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/CONTRACT.md");
+        let generated = markdown();
+        if std::env::var_os("UPDATE_CONTRACT").is_some() {
+            std::fs::write(&path, &generated).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == generated,
+            "{} differs from the contract tools/legsim/src/contract.rs declares; regenerate it \
+             with UPDATE_CONTRACT=1 cargo test -p legsim --bin legsim contract",
+            path.display()
+        );
+    }
+
+    #[test]
+    fn a_missing_a_wrong_causality_and_a_wrong_unit_are_named() {
+        let fmu = vec![
+            (
+                "ankle_torque".to_owned(),
+                "input".to_owned(),
+                Some("N.m".to_owned()),
+            ),
+            (
+                "ankle_angle".to_owned(),
+                "input".to_owned(),
+                Some("rad".to_owned()),
+            ),
+            (
+                "heel_force".to_owned(),
+                "output".to_owned(),
+                Some("kN".to_owned()),
+            ),
+        ];
+        let c = check(&plant(), &fmu);
+        let status = |n: &str| c.iter().find(|x| x.name == n).unwrap().status.clone();
+        assert_eq!(status("ankle_torque"), "ok");
+        assert!(status("ankle_angle").contains("is input"));
+        assert!(status("heel_force").contains("unit kN"));
+        assert_eq!(status("grf_y"), "missing");
+    }
+}
