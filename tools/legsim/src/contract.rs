@@ -157,7 +157,8 @@ pub fn check(contract: &[Entry], variables: &[(String, String, Option<String>)])
 }
 
 /// The contract as a markdown document (docs/CONTRACT.md is this, checked by a test).
-pub fn markdown() -> String {
+#[cfg(test)]
+fn markdown() -> String {
     let mut out = String::from(
         "# The contract of the treadmill system\n\n\
          What a controller or a plant FMU must declare to run in the treadmill system, `legsim \
