@@ -168,6 +168,37 @@ pub struct Estimate {
     /// on its bound (`--theta-eq-bounds`), and K or D reaching 0 where positivity holds it (as
     /// scipy's `active_mask` and MATLAB's `lambda` say of theirs). Empty: nothing on a bound.
     pub at_bounds: Vec<String>,
+    /// The stance means of K (N.m/rad) and D (N.m.s/rad) and their standard errors
+    /// ([`qp::QpProblem::stance_mean_errors`]); `None` with too few samples.
+    pub stance_means: Option<StanceMeans>,
+}
+
+/// The stance means of the estimated K and D with their standard errors.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct StanceMeans {
+    pub stiffness: f64,
+    pub stiffness_se: f64,
+    pub damping: f64,
+    pub damping_se: f64,
+}
+
+impl StanceMeans {
+    /// What the data leave unidentified: a mean whose standard error is as large as itself.
+    pub fn unidentified(&self) -> Vec<String> {
+        [
+            ("K", self.stiffness, self.stiffness_se, "N.m/rad"),
+            ("D", self.damping, self.damping_se, "N.m.s/rad"),
+        ]
+        .iter()
+        .filter(|(_, v, se, _)| !(se.is_finite() && *se < v.abs()))
+        .map(|(name, v, se, unit)| {
+            format!(
+                "{name}'s stance mean {v:.4} +- {se:.4} {unit} (1 SE, a lower bound): the data \
+                 do not identify {name}"
+            )
+        })
+        .collect()
+    }
 }
 
 /// Distance from a bound (rad, or N.m/rad and N.m.s/rad for K and D's minima) at which a value
@@ -248,8 +279,26 @@ pub fn estimate(data: &GaitData, opts: &Options) -> Result<Estimate, EstimateErr
         .collect();
     let (k_min, d_min) = impedance_minima(&impedance, 1e-3);
     let at_bounds = at_bounds(opts, &impedance.theta_eq, k_min, d_min);
+    let stance: Vec<f64> = fitted
+        .t
+        .iter()
+        .copied()
+        .filter(|&t| t < opts.stance_end)
+        .collect();
+    let mean = |f: &dyn Fn(f64) -> f64| {
+        stance.iter().map(|&t| f(t)).sum::<f64>() / stance.len().max(1) as f64
+    };
+    let stance_means = problem
+        .stance_mean_errors(&impedance.theta_eq, &solution.residual)
+        .map(|(k_se, d_se)| StanceMeans {
+            stiffness: mean(&|t| impedance.stiffness(t)),
+            stiffness_se: k_se,
+            damping: mean(&|t| impedance.damping(t)),
+            damping_se: d_se,
+        });
     Ok(Estimate {
         at_bounds,
+        stance_means,
         fit: fit_statistics(&tau_fit, &fitted.tau),
         status: format!("{:?}", solution.status),
         iterations: solution.iterations,

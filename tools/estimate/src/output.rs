@@ -30,6 +30,8 @@ pub fn params_json(est: &Estimate, extra: Value) -> Value {
         "k_min": est.k_min,
         "d_min": est.d_min,
         "at_bounds": est.at_bounds,
+        "stance_means": est.stance_means,
+        "unidentified": est.stance_means.map(|m| m.unidentified()).unwrap_or_default(),
         "elapsed_s": est.elapsed_s,
         "n_samples": est.data.len(),
         "units": {

@@ -33,6 +33,7 @@ pub struct QpProblem {
     grid_d: Vec<f64>,
     lipschitz: Option<f64>,
     tau_scale: f64,
+    stance_end: f64,
 }
 
 /// The optimum of one fixed-equilibrium QP.
@@ -102,6 +103,7 @@ impl QpProblem {
             grid_k: basis_rows(&grid, nk),
             grid_d: basis_rows(&grid, nd),
             lipschitz,
+            stance_end,
             tau_scale: if rms > 0.0 { rms } else { 1.0 },
             t: data.t.clone(),
             theta: data.theta.clone(),
@@ -116,6 +118,45 @@ impl QpProblem {
 
     pub fn n_unknowns(&self) -> usize {
         self.nk + self.nd
+    }
+
+    /// The standard errors (N.m/rad, N.m.s/rad) of the stance means of K and D at the
+    /// equilibria `theta_eq` with the fit's `residual`: the linear least squares' covariance
+    /// `s^2 (M^T M)^+` (`s^2` the residual variance over `n - p` degrees of freedom, the
+    /// pseudo-inverse for a rank-deficient design) on the mean of the basis rows over the stance
+    /// samples. The positivity constraints and the equilibria are taken as fixed (an active
+    /// constraint only narrows the answer), and the samples as independent (they are a mean
+    /// cycle's, neighbours correlated), so these are lower bounds of the uncertainty: an error
+    /// as large as the value itself says the data do not identify it.
+    pub fn stance_mean_errors(&self, theta_eq: &[f64], residual: &[f64]) -> Option<(f64, f64)> {
+        use nalgebra::{DMatrix, DVector};
+        let (n, p) = (self.n_samples(), self.nk + self.nd);
+        if n <= p {
+            return None;
+        }
+        let m = DMatrix::from_row_slice(n, p, &self.model_matrix(theta_eq));
+        let variance = residual.iter().map(|r| r * r).sum::<f64>() / (n - p) as f64;
+        let normal = m.transpose() * &m;
+        let tolerance = 1e-12 * normal.norm();
+        let inverse = normal.pseudo_inverse(tolerance).ok()?;
+        let stance: Vec<usize> = (0..n).filter(|&i| self.t[i] < self.stance_end).collect();
+        if stance.is_empty() {
+            return None;
+        }
+        let mean_row = |rows: &[f64], width: usize, offset: usize| {
+            let mut c = DVector::zeros(p);
+            for &i in &stance {
+                for j in 0..width {
+                    c[offset + j] += rows[i * width + j] / stance.len() as f64;
+                }
+            }
+            c
+        };
+        let se = |c: DVector<f64>| (variance * (c.transpose() * &inverse * &c)[(0, 0)]).sqrt();
+        Some((
+            se(mean_row(&self.sample_k, self.nk, 0)),
+            se(mean_row(&self.sample_d, self.nd, self.nk)),
+        ))
     }
 
     /// Dense model matrix (row-major, `nk + nd` columns): tau = M x for Chebyshev coefficients x.

@@ -114,3 +114,39 @@ fn noisy_data_fits_to_the_noise_level() {
     );
     assert!(e.k_min >= -1e-9 && e.d_min >= -1e-9);
 }
+
+/// The stance means' standard errors speak about identifiability: with a little torque noise
+/// the known stride's K and D are both identified (errors well below the means), and when the
+/// joint has no damping (the torque's velocity part is the noise's) D is said to be
+/// unidentified while K still is.
+#[test]
+fn standard_errors_say_when_the_data_cannot_identify_d() {
+    let imp = truth();
+    let mut data = stride(&imp, 400);
+    // Deterministic "noise" of 0.5 N.m (a hash of the index), so that the residual is not zero.
+    let noise = |i: usize| ((i as f64 * 12.9898).sin() * 43_758.545_3).fract() - 0.5;
+    for (i, tau) in data.tau.iter_mut().enumerate() {
+        *tau += noise(i);
+    }
+    let est = estimate(&data, &options(&imp)).unwrap();
+    let m = est.stance_means.expect("enough samples");
+    assert!(m.stiffness_se < 0.1 * m.stiffness.abs(), "{m:?}");
+    assert!(m.damping_se < 0.5 * m.damping.abs(), "{m:?}");
+    assert!(m.unidentified().is_empty(), "{:?}", m.unidentified());
+
+    // A joint without damping: whatever D the fit finds is the noise's, K is still identified.
+    let mut faint = imp.clone();
+    faint.d.iter_mut().for_each(|d| *d = 0.0);
+    let mut data = stride(&faint, 400);
+    for (i, tau) in data.tau.iter_mut().enumerate() {
+        *tau += noise(i);
+    }
+    let est = estimate(&data, &options(&faint)).unwrap();
+    let m = est.stance_means.unwrap();
+    let said = m.unidentified();
+    assert!(
+        said.iter().any(|s| s.contains("do not identify D")),
+        "{m:?} {said:?}"
+    );
+    assert!(!said.iter().any(|s| s.contains("identify K")), "{said:?}");
+}

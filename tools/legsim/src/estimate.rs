@@ -251,6 +251,15 @@ fn print_summary(e: &est::Estimate) {
     for on in &e.at_bounds {
         println!("on a bound: {on}: the constraint, not the data, sets it");
     }
+    if let Some(m) = &e.stance_means {
+        println!(
+            "stance means: K {:.4} +- {:.4} N.m/rad, D {:.4} +- {:.4} N.m.s/rad (1 SE, lower bounds)",
+            m.stiffness, m.stiffness_se, m.damping, m.damping_se
+        );
+        for u in m.unidentified() {
+            println!("not identified: {u}");
+        }
+    }
 }
 
 fn write_outputs(
