@@ -22,38 +22,16 @@ enum Role {
     },
 }
 
-/// The contract's name, role and unit (CONTRACT.md, ImpedanceController). Coefficients have
-/// the units of what they make: K(s) = sum k[i] s^i in N.m/rad, D(s) in N.m.s/rad.
+/// The contract's role and unit of `name` (docs/CONTRACT.md, ImpedanceController: the table
+/// of [`crate::contract`]); a dimensionless one's unit is `1`.
 fn contract(name: &str) -> Option<(Role, &'static str)> {
-    let indexed = |prefix: &str, count: usize| {
-        name.strip_prefix(prefix)
-            .and_then(|rest| rest.strip_prefix('['))
-            .and_then(|rest| rest.strip_suffix(']'))
-            .and_then(|i| i.parse::<usize>().ok())
-            .is_some_and(|i| i < count && name == format!("{prefix}[{i}]"))
+    let e = crate::contract::controller_entry(name)?;
+    let role = match e.causality {
+        "input" => Role::Input,
+        "output" => Role::Output,
+        _ => Role::Parameter { integer: e.integer },
     };
-    let real = Role::Parameter { integer: false };
-    Some(match name {
-        "ankle_angle" | "thigh_angle" => (Role::Input, "rad"),
-        "ankle_velocity" => (Role::Input, "rad/s"),
-        "heel_force" => (Role::Input, "N"),
-        "ankle_torque" => (Role::Output, "N.m"),
-        "phase" => (Role::Output, "1"),
-        "stiffness" => (Role::Output, "N.m/rad"),
-        "damping" => (Role::Output, "N.m.s/rad"),
-        "theta_eq" => (Role::Output, "rad"),
-        "stance_end" | "alpha" | "beta" | "eq_blend" => (real, "1"),
-        "gamma" => (real, "N.m/rad"),
-        "stride_period" => (real, "s"),
-        "heel_strike_threshold" => (real, "N"),
-        "torque_limit" => (real, "N.m"),
-        "n_sections" | "phase_mode" => (Role::Parameter { integer: true }, "1"),
-        _ if indexed("k", 9) => (real, "N.m/rad"),
-        _ if indexed("d", 9) => (real, "N.m.s/rad"),
-        _ if indexed("section_end", 3) => (real, "1"),
-        _ if indexed("theta_eq", 4) => (real, "rad"),
-        _ => return None,
-    })
+    Some((role, e.unit.unwrap_or("1")))
 }
 
 /// One contract name resolved onto the FMU: its variable and `fmu = contract * scale`.

@@ -80,15 +80,15 @@ pub fn run(args: Args) -> Result<()> {
 /// non-zero when one is missing or differs.
 fn report_role(fmu: &FmuInfo, role: Role, json: bool) -> Result<()> {
     let (contract, what) = match role {
-        Role::Controller => (crate::contract::controller(), "controller"),
-        Role::Plant => (crate::contract::plant(), "plant"),
+        Role::Controller => (legsim_device::contract::controller(), "controller"),
+        Role::Plant => (legsim_device::contract::plant(), "plant"),
     };
     let variables: Vec<(String, String, Option<String>)> = fmu
         .variables
         .iter()
         .map(|v| (v.name.clone(), v.causality.clone(), v.unit.clone()))
         .collect();
-    let checks = crate::contract::check(&contract, &variables);
+    let checks = legsim_device::contract::check(&contract, &variables);
     let failing = checks.iter().filter(|c| c.status != "ok").count();
     if json {
         println!("{}", serde_json::to_string_pretty(&checks)?);

@@ -3,7 +3,6 @@
 
 use clap::{Parser, Subcommand};
 
-mod contract;
 mod demo;
 mod device;
 mod estimate;

@@ -1,6 +1,8 @@
-//! The contract's variables (CONTRACT.md, "ImpedanceController" and "ProsthesisPlant"): what a
-//! controller or a plant must provide to run in the treadmill system, the demo, the sweeps and
-//! the device runtime under these names, and `legsim info --role` checks an FMU against.
+//! The contract's variables (docs/CONTRACT.md, "ImpedanceController" and "ProsthesisPlant"):
+//! what a controller or a plant must provide to run in the treadmill system, the demo, the
+//! sweeps and the device runtime under these names. One table: the device's name mapping
+//! ([`crate::mapping`]) resolves a partner's names against it, and `legsim info --role` checks
+//! an FMU against it.
 
 use serde::Serialize;
 
@@ -10,8 +12,10 @@ pub struct Entry {
     pub name: &'static str,
     /// FMI causality: `input`, `output` or `parameter`.
     pub causality: &'static str,
-    /// The unit (`None`: dimensionless or not fixed by the contract).
+    /// The unit (`None`: dimensionless).
     pub unit: Option<&'static str>,
+    /// An Integer parameter (the rest are Real).
+    pub integer: bool,
     /// What the closed loop needs it for (empty: a parameter the tools set).
     pub role: &'static str,
 }
@@ -26,7 +30,16 @@ const fn entry(
         name,
         causality,
         unit,
+        integer: false,
         role,
+    }
+}
+
+/// An Integer parameter's entry.
+const fn integer(name: &'static str) -> Entry {
+    Entry {
+        integer: true,
+        ..entry(name, "parameter", None, "")
     }
 }
 
@@ -63,7 +76,7 @@ pub fn controller() -> Vec<Entry> {
     v.extend(D.map(|n| entry(n, "parameter", Some("N.m.s/rad"), "")));
     v.extend([
         entry("stance_end", "parameter", None, ""),
-        entry("n_sections", "parameter", None, ""),
+        integer("n_sections"),
         entry("section_end[0]", "parameter", None, ""),
         entry("section_end[1]", "parameter", None, ""),
         entry("section_end[2]", "parameter", None, ""),
@@ -83,7 +96,7 @@ pub fn controller() -> Vec<Entry> {
         entry("heel_strike_threshold", "parameter", Some("N"), ""),
         entry("torque_limit", "parameter", Some("N.m"), ""),
         entry("eq_blend", "parameter", None, ""),
-        entry("phase_mode", "parameter", None, ""),
+        integer("phase_mode"),
     ]);
     v
 }
@@ -113,8 +126,13 @@ pub fn plant() -> Vec<Entry> {
         entry("body_height", "parameter", Some("m"), "the protocol"),
         entry("stride_period", "parameter", Some("s"), "the protocol"),
         entry("limb_length_offset", "parameter", Some("m"), ""),
-        entry("subject", "parameter", None, ""),
+        integer("subject"),
     ]
+}
+
+/// The controller contract's entry named `name`.
+pub fn controller_entry(name: &str) -> Option<Entry> {
+    controller().into_iter().find(|e| e.name == name)
 }
 
 /// How an FMU's variable meets one contract entry.
@@ -165,7 +183,7 @@ fn markdown() -> String {
          demo`, `sweep`, `tune` and `legsim device` under these names (another lab's FMU under \
          other names or units runs in the device runtime through a mapping: tools/device/README.md, \
          *Another lab's controller*). `legsim info X.fmu --role controller|plant` checks an FMU \
-         against it. Generated from tools/legsim/src/contract.rs; a test keeps the two equal and \
+         against it. Generated from tools/device/src/contract.rs; a test keeps the two equal and \
          the shipped FMUs meeting it.\n\n\
          Conventions: SI units; the ankle angle dorsiflexion positive, 0 with the sole \
          perpendicular to the shank; the ankle torque plantarflexor positive (it decreases the \
@@ -206,8 +224,8 @@ mod tests {
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
             committed == generated,
-            "{} differs from the contract tools/legsim/src/contract.rs declares; regenerate it \
-             with UPDATE_CONTRACT=1 cargo test -p legsim --bin legsim contract",
+            "{} differs from the contract tools/device/src/contract.rs declares; regenerate it \
+             with UPDATE_CONTRACT=1 cargo test -p legsim-device contract",
             path.display()
         );
     }
