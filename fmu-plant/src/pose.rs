@@ -79,6 +79,29 @@ pub struct Posture {
 }
 
 impl Posture {
+    /// The plant outputs that give a posture, in the order [`Posture::from_outputs`] takes them.
+    pub const OUTPUTS: [&'static str; 9] = [
+        "hip_x",
+        "hip_height",
+        "trunk_pitch",
+        "hip_angle",
+        "knee_angle",
+        "ankle_angle",
+        "intact_hip_angle",
+        "intact_knee_angle",
+        "intact_ankle_angle",
+    ];
+
+    /// The posture from the values of [`Posture::OUTPUTS`], in that order.
+    pub fn from_outputs(v: &[f64]) -> Posture {
+        Posture {
+            hip_x: v[0],
+            hip_height: v[1],
+            trunk_pitch: v[2],
+            legs: [[v[3], v[4], v[5]], [v[6], v[7], v[8]]],
+        }
+    }
+
     /// The body's generalised coordinates (`neuromuscular_subject::body`'s order).
     pub fn q(&self) -> VecQ {
         let mut q = VecQ::zeros();

@@ -36,18 +36,6 @@ const POSE_COLUMNS: [&str; 6] = [
     "plant.knee_angle",
     "plant.ankle_angle",
 ];
-/// The whole body's posture outputs (`subject = 2`), in [`Posture`]'s order.
-const POSTURE_COLUMNS: [&str; 9] = [
-    "plant.hip_x",
-    "plant.hip_height",
-    "plant.trunk_pitch",
-    "plant.hip_angle",
-    "plant.knee_angle",
-    "plant.ankle_angle",
-    "plant.intact_hip_angle",
-    "plant.intact_knee_angle",
-    "plant.intact_ankle_angle",
-];
 const TORQUE: &str = "plant.applied_torque";
 const PHASE: &str = "plant.gait_phase";
 /// Optional: the vertical ground reaction force, to label stance and swing.
@@ -225,10 +213,12 @@ impl Figure {
         }
     }
 
-    fn columns(&self) -> &'static [&'static str] {
+    /// The results columns a pose reads: the limb's, or the whole body's posture outputs
+    /// ([`Posture::OUTPUTS`], in its order) of the plant instance.
+    fn columns(&self) -> Vec<String> {
         match self {
-            Figure::Limb(_) => &POSE_COLUMNS,
-            Figure::WholeBody(_) => &POSTURE_COLUMNS,
+            Figure::Limb(_) => POSE_COLUMNS.map(str::to_owned).to_vec(),
+            Figure::WholeBody(_) => Posture::OUTPUTS.map(|o| format!("plant.{o}")).to_vec(),
         }
     }
 
@@ -238,13 +228,7 @@ impl Figure {
         match self {
             Figure::Limb(chain) => (Pose::of(chain, &configuration(v)), None),
             Figure::WholeBody(body) => {
-                let posture = Posture {
-                    hip_x: v[0],
-                    hip_height: v[1],
-                    trunk_pitch: v[2],
-                    legs: [[v[3], v[4], v[5]], [v[6], v[7], v[8]]],
-                };
-                let whole = BodyPose::of(body, &posture);
+                let whole = BodyPose::of(body, &Posture::from_outputs(v));
                 (whole.prosthetic(), Some(whole))
             }
         }
@@ -270,8 +254,8 @@ pub fn stride_of(table: &Table, set: &str, figure: &Figure) -> Result<Stride> {
     let time = column(table, "time")?;
     let phase = column(table, PHASE)?;
     let torque = column(table, TORQUE)?;
-    let pose_columns = figure
-        .columns()
+    let names = figure.columns();
+    let pose_columns = names
         .iter()
         .map(|name| column(table, name))
         .collect::<Result<Vec<_>>>()?;

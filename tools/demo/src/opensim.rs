@@ -32,18 +32,18 @@ const LIMB_COLUMNS: [&str; 9] = [
 ];
 
 /// The plant outputs the whole body's export reads: the posture
-/// ([`whole_body::Posture`]'s order), then the feet's loads (the prosthetic heel's as the
-/// limb's).
+/// ([`whole_body::Posture::OUTPUTS`], in its order), then the feet's loads (the prosthetic
+/// heel's as the limb's).
 const BODY_COLUMNS: [&str; 15] = [
-    "hip_x",
-    "hip_height",
-    "trunk_pitch",
-    "hip_angle",
-    "knee_angle",
-    "ankle_angle",
-    "intact_hip_angle",
-    "intact_knee_angle",
-    "intact_ankle_angle",
+    whole_body::Posture::OUTPUTS[0],
+    whole_body::Posture::OUTPUTS[1],
+    whole_body::Posture::OUTPUTS[2],
+    whole_body::Posture::OUTPUTS[3],
+    whole_body::Posture::OUTPUTS[4],
+    whole_body::Posture::OUTPUTS[5],
+    whole_body::Posture::OUTPUTS[6],
+    whole_body::Posture::OUTPUTS[7],
+    whole_body::Posture::OUTPUTS[8],
     "grf_y",
     "toe_force",
     "grf_x",
@@ -265,13 +265,8 @@ fn limb_loads(c: &Columns, physics: &Physics) -> Storage {
 }
 
 fn posture(c: &Columns, row: usize) -> whole_body::Posture {
-    let v = |k: usize| c.values[k][row];
-    whole_body::Posture {
-        hip_x: v(0),
-        hip_height: v(1),
-        trunk_pitch: v(2),
-        legs: [[v(3), v(4), v(5)], [v(6), v(7), v(8)]],
-    }
+    let values: Vec<f64> = c.values[..9].iter().map(|column| column[row]).collect();
+    whole_body::Posture::from_outputs(&values)
 }
 
 /// The whole body's coordinates over time, rotations in degrees (`inDegrees=yes`).
