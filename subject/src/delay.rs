@@ -86,8 +86,12 @@ impl<const N: usize> DelayLine<N> {
             return Some(Self::array(self.back(self.len - 1).1));
         }
         let i = self.len - older;
-        let (t0, v0) = self.back(i);
-        let (t1, v1) = self.back(i - 1);
+        Some(Self::between(self.back(i), self.back(i - 1), time))
+    }
+
+    /// The linear interpolation at `time` between the samples `(t0, v0)` and `(t1, v1)`, the
+    /// newer one's value when they share a time.
+    fn between((t0, v0): (f64, &[f64]), (t1, v1): (f64, &[f64]), time: f64) -> [f64; N] {
         let w = if t1 > t0 {
             (time - t0) / (t1 - t0)
         } else {
@@ -97,7 +101,7 @@ impl<const N: usize> DelayLine<N> {
         for j in 0..N {
             out[j] = v0[j] + w * (v1[j] - v0[j]);
         }
-        Some(out)
+        out
     }
 
     /// How many samples have a time at or before `time` (they are the oldest ones).
@@ -153,20 +157,10 @@ mod tests {
             if time >= t_new {
                 return Some(DelayLine::<N>::array(v_new));
             }
+            // The interpolation is the same; what the search changed is the bracket it finds.
             for i in 1..d.len {
-                let (t0, v0) = d.back(i);
-                if t0 <= time {
-                    let (t1, v1) = d.back(i - 1);
-                    let w = if t1 > t0 {
-                        (time - t0) / (t1 - t0)
-                    } else {
-                        1.0
-                    };
-                    let mut out = [0.0; N];
-                    for j in 0..N {
-                        out[j] = v0[j] + w * (v1[j] - v0[j]);
-                    }
-                    return Some(out);
+                if d.back(i).0 <= time {
+                    return Some(DelayLine::<N>::between(d.back(i), d.back(i - 1), time));
                 }
             }
             Some(DelayLine::<N>::array(d.back(d.len - 1).1))

@@ -68,14 +68,10 @@ impl LateStance {
     }
 }
 
-/// The walk's strides, heel strike to heel strike (rows `start..end`).
+/// The walk's strides, heel strike to heel strike (rows `start..end`;
+/// [`crate::walk::stride_rows`]).
 pub fn strides(trace: &Trace) -> Vec<(usize, usize)> {
-    // legsim-gait's first boundary is the record's start, not a strike.
-    let strikes: Vec<usize> = legsim_gait::heel_strikes(&trace.phase)
-        .into_iter()
-        .skip(1)
-        .collect();
-    strikes.windows(2).map(|w| (w[0], w[1])).collect()
+    crate::walk::stride_rows(&trace.phase)
 }
 
 /// The window's means of `trace` over [`STRIDES`]; `None` if the walk has fewer strides.

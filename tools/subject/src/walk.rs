@@ -113,16 +113,23 @@ pub const SETTLING_STRIDES: usize = 2;
 /// of the warm-up's prosthetic strides after the first [`SETTLING_STRIDES`] (heel strike to
 /// heel strike: the plant's `gait_phase` wraps at `time`), `None` if it has none.
 pub fn synchronised_stride(time: &[f64], phase: &[f64]) -> Option<f64> {
-    // legsim-gait's wraps, as the demo's analysis cuts strides; its first entry is the
-    // record's start, not a strike.
-    let strikes: Vec<f64> = legsim_gait::heel_strikes(phase)
+    let durations: Vec<f64> = stride_rows(phase)
         .into_iter()
-        .skip(1)
-        .map(|i| time[i])
+        .map(|(start, end)| time[end] - time[start])
         .collect();
-    let durations: Vec<f64> = strikes.windows(2).map(|w| w[1] - w[0]).collect();
     let used = durations.get(SETTLING_STRIDES..)?;
     (!used.is_empty()).then(|| used.iter().sum::<f64>() / used.len() as f64)
+}
+
+/// The strides of a walk, from one prosthetic heel strike to the next (rows `start..end`):
+/// legsim-gait's wraps of the plant's gait phase, as the demo's analysis cuts strides, without
+/// its first boundary, the record's start.
+pub fn stride_rows(phase: &[f64]) -> Vec<(usize, usize)> {
+    let strikes: Vec<usize> = legsim_gait::heel_strikes(phase)
+        .into_iter()
+        .skip(1)
+        .collect();
+    strikes.windows(2).map(|w| (w[0], w[1])).collect()
 }
 
 fn default_stride_period() -> f64 {
