@@ -60,3 +60,20 @@ def treadmill_ssp(fmu_dir) -> pathlib.Path:
     if not path.exists():
         pytest.fail(f"{path} not found: `legsim fmu --out {fmu_dir}` packs it")
     return path
+
+
+@pytest.fixture(scope="session")
+def read_results():
+    """A `legsim run` results CSV as column name -> numpy array (its `#` metadata lines, if
+    any, left out)."""
+    import csv
+
+    import numpy as np
+
+    def read(path):
+        with open(path, newline="") as f:
+            rows = list(csv.reader(line for line in f if not line.startswith("#")))
+        header, data = rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+        return {name: data[:, i] for i, name in enumerate(header)}
+
+    return read

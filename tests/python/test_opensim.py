@@ -27,15 +27,8 @@ osim = pytest.importorskip("opensim")
 STRIDE = 1.3
 
 
-def read_results(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    header, data = rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
-    return {name: data[:, i] for i, name in enumerate(header)}
-
-
 @pytest.fixture(scope="module")
-def exported(legsim, treadmill_ssp, tmp_path_factory):
+def exported(legsim, treadmill_ssp, tmp_path_factory, read_results):
     out = tmp_path_factory.mktemp("opensim")
     csv_path = out / "A.csv"
     subprocess.run(

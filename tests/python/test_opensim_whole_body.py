@@ -12,7 +12,6 @@ synchronised stride) writes its OpenSim files (`--opensim`); then:
   masses, mass centres, inertias, lengths and contact points of the model are the body's.
 """
 
-import csv
 import json
 import pathlib
 import subprocess
@@ -29,15 +28,8 @@ STRIDE = 1.7256666666666665
 BODY_WEIGHT = 68.0 * 9.81
 
 
-def read_results(path):
-    with open(path, newline="") as f:
-        rows = [r for r in csv.reader(line for line in f if not line.startswith("#"))]
-    header, data = rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
-    return {name: data[:, i] for i, name in enumerate(header)}
-
-
 @pytest.fixture(scope="module")
-def exported(legsim, treadmill_ssp, tmp_path_factory):
+def exported(legsim, treadmill_ssp, tmp_path_factory, read_results):
     out = tmp_path_factory.mktemp("opensim_body")
     csv_path = out / "A.csv"
     gains = json.loads((REPO / "subject" / "gains" / "adapted" / "A.json").read_text())["gains"]

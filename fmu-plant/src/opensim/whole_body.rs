@@ -252,17 +252,7 @@ mod tests {
     fn the_model_weighs_the_body_and_names_every_coordinate_once() {
         let body = amputee_body();
         let xml = model_xml(&body, "amputee");
-        let mut reader = quick_xml::Reader::from_str(&xml);
-        while !matches!(
-            reader.read_event().expect("well-formed XML"),
-            quick_xml::events::Event::Eof
-        ) {}
-        let names: Vec<&str> = xml
-            .split("<Coordinate name=\"")
-            .skip(1)
-            .map(|rest| &rest[..rest.find('"').unwrap()])
-            .collect();
-        assert_eq!(names, COORDINATES);
+        assert_eq!(xml::declared_coordinates(&xml), COORDINATES);
         let total: f64 = xml
             .split("<mass>")
             .skip(1)

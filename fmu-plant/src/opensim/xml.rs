@@ -292,3 +292,18 @@ fn ground_pelvis() -> String {
         offset_frame("pelvis_offset", "/bodyset/pelvis", [0.0, 0.0], [0.0; 3]),
     )
 }
+
+/// The coordinates an `.osim` document declares, in order, after checking that it is
+/// well-formed XML (the models' tests).
+#[cfg(test)]
+pub fn declared_coordinates(xml: &str) -> Vec<&str> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    while !matches!(
+        reader.read_event().expect("well-formed XML"),
+        quick_xml::events::Event::Eof
+    ) {}
+    xml.split("<Coordinate name=\"")
+        .skip(1)
+        .map(|rest| &rest[..rest.find('"').unwrap()])
+        .collect()
+}

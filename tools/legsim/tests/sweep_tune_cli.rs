@@ -592,14 +592,12 @@ fn a_sweep_point_of_set_b_is_the_demos_run_of_set_b() {
             runs.to_str().unwrap(),
         ]);
         let e = ok(&o);
-        let mut r = csv::Reader::from_path(&runs).unwrap();
-        let header = r.headers().unwrap().clone();
+        let (header, rows) = csv_rows(&runs);
         let column = header
             .iter()
             .position(|h| h == "peak_push_off_power_w")
             .unwrap();
-        let row = r.records().next().unwrap().unwrap();
-        (row[column].parse::<f64>().unwrap(), e)
+        (rows[0][column].parse::<f64>().unwrap(), e)
     };
     let (power, said) = sweep_power("auto");
     assert_eq!(power, demo_power, "the sweep's B against the demo's");
