@@ -64,7 +64,7 @@ pub fn model_description_xml_for<M: Model>(release: &Release<'_>) -> String {
     xml.event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)));
     xml.open(
         "fmiModelDescription",
-        &root_attributes(info, &guid::<M>(), release.date_and_time),
+        &root_attributes(info, &guid::<M>(), release),
     );
     xml.empty("CoSimulation", &co_simulation_attributes(info));
     write_unit_definitions(&mut xml, info);
@@ -134,7 +134,11 @@ fn non_empty(pairs: &[(&'static str, &str)]) -> Attributes<'static> {
         .collect()
 }
 
-fn root_attributes<M>(info: &ModelInfo<M>, guid: &str, date: &str) -> Attributes<'static> {
+fn root_attributes<M>(
+    info: &ModelInfo<M>,
+    guid: &str,
+    release: &Release<'_>,
+) -> Attributes<'static> {
     non_empty(&[
         ("fmiVersion", "2.0"),
         ("modelName", info.model_name),
@@ -144,8 +148,8 @@ fn root_attributes<M>(info: &ModelInfo<M>, guid: &str, date: &str) -> Attributes
         ("version", info.version),
         ("copyright", info.copyright),
         ("license", info.license),
-        ("generationTool", GENERATION_TOOL),
-        ("generationDateAndTime", date),
+        ("generationTool", &release.generation_tool(GENERATION_TOOL)),
+        ("generationDateAndTime", release.date_and_time),
         ("variableNamingConvention", "structured"),
         ("numberOfEventIndicators", "0"),
     ])

@@ -49,6 +49,10 @@ pub fn allocations() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
+#[cfg(any(
+    target_arch = "x86_64",
+    all(target_os = "linux", target_arch = "aarch64")
+))]
 pub use log_recorder::*;
 
 /// A logger for tests that drive an FMU through the C ABI: [`LogRecorder`] keeps what the FMU
@@ -56,12 +60,14 @@ pub use log_recorder::*;
 ///
 /// Stable Rust cannot define a C-variadic function, so the logger takes the one variadic
 /// argument the legsim layer passes (the message for its `"%s"` format) as a fixed sixth
-/// parameter. On x86-64 System V and AArch64 Linux a variadic call with one pointer argument
-/// passes it exactly like a fixed sixth pointer argument, so the transmute in [`as_variadic`]
-/// is sound there and only there; the module exists only on those targets.
-#[cfg(all(
-    target_os = "linux",
-    any(target_arch = "x86_64", target_arch = "aarch64")
+/// parameter. On x86-64 (System V: Linux, macOS; and Windows x64, where a sixth argument goes
+/// to the same stack slot fixed or variadic) and on AArch64 Linux (AAPCS64) a variadic call with
+/// one pointer argument passes it exactly like a fixed sixth pointer argument, so the transmute
+/// in [`as_variadic`] is sound there and only there; the module exists only on those targets.
+/// Apple's arm64 ABI passes variadic arguments on the stack, so not on aarch64 macOS.
+#[cfg(any(
+    target_arch = "x86_64",
+    all(target_os = "linux", target_arch = "aarch64")
 ))]
 mod log_recorder {
     use std::ffi::{CStr, c_char, c_int, c_void};

@@ -120,7 +120,7 @@ pub fn model_description_xml_for<M: Model>(release: &Release<'_>) -> String {
             ("version", info.version),
             ("copyright", info.copyright),
             ("license", info.license),
-            ("generationTool", GENERATION_TOOL),
+            ("generationTool", &release.generation_tool(GENERATION_TOOL)),
             ("generationDateAndTime", release.date_and_time),
             ("variableNamingConvention", "structured"),
         ],

@@ -11,7 +11,7 @@ use crate::archive::Unpacked;
 use crate::description::{ModelDescription, declared_major_version};
 use crate::error::{CallError, ImportError};
 use crate::fmi2::SavedState;
-use crate::fmu::{self, PLATFORM};
+use crate::fmu::{self, LIBRARY_EXTENSION, PLATFORM_TUPLE};
 use crate::log::LogLine;
 use crate::{fmi2, fmi3};
 
@@ -162,16 +162,10 @@ fn load_fmi3(root: &Path, description: &ModelDescription) -> Result<fmi3::Librar
     if identifier.is_empty() || identifier.contains(['/', '\\']) || identifier.starts_with('.') {
         bail!("modelIdentifier {identifier:?} is not a valid file name");
     }
-    // FMI 3.0 platform folder: <arch>-<os>.
-    let platform = if PLATFORM == "linux64" {
-        "x86_64-linux"
-    } else {
-        "x86-linux"
-    };
     let binary = root
         .join("binaries")
-        .join(platform)
-        .join(format!("{identifier}.so"));
+        .join(PLATFORM_TUPLE)
+        .join(format!("{identifier}.{LIBRARY_EXTENSION}"));
     if !binary.is_file() {
         bail!(
             "no binary for this platform: {} is missing",

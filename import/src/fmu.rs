@@ -12,11 +12,43 @@ use anyhow::{Context, Result, bail};
 
 use crate::archive::{self, Limits, Unpacked};
 
-/// The platform folder of `binaries/` for this build.
-pub const PLATFORM: &str = if cfg!(target_pointer_width = "64") {
+/// The FMI 2.0 platform folder of `binaries/` for this build (FMI 2.0 section 2.3): `linux64`,
+/// `win64`, `darwin64`; on ARM64 Linux, which FMI 2.0 does not name, FMI 3.0's `aarch64-linux`
+/// (where `legsim fmu --platforms aarch64-linux` puts the binary).
+pub const PLATFORM: &str = if cfg!(all(target_os = "linux", target_arch = "aarch64")) {
+    "aarch64-linux"
+} else if cfg!(target_os = "windows") {
+    if cfg!(target_pointer_width = "64") {
+        "win64"
+    } else {
+        "win32"
+    }
+} else if cfg!(target_os = "macos") {
+    "darwin64"
+} else if cfg!(target_pointer_width = "64") {
     "linux64"
 } else {
     "linux32"
+};
+
+/// The FMI 3.0 platform tuple of this build (FMI 3.0 section 2.5.1.1: `<arch>-<sys>`).
+pub const PLATFORM_TUPLE: &str = match (PLATFORM.as_bytes(), cfg!(target_arch = "aarch64")) {
+    (b"win64", _) => "x86_64-windows",
+    (b"win32", _) => "x86-windows",
+    (b"darwin64", true) => "aarch64-darwin",
+    (b"darwin64", false) => "x86_64-darwin",
+    (b"aarch64-linux", _) => "aarch64-linux",
+    (b"linux32", _) => "x86-linux",
+    _ => "x86_64-linux",
+};
+
+/// The extension of this platform's shared libraries.
+pub const LIBRARY_EXTENSION: &str = if cfg!(target_os = "windows") {
+    "dll"
+} else if cfg!(target_os = "macos") {
+    "dylib"
+} else {
+    "so"
 };
 
 /// An FMI 2.0 FMU: its description and its loaded binary (the unpacked directory lives as
@@ -120,7 +152,7 @@ fn load_checked(root: &Path, description: &ModelDescription) -> Result<Library> 
     let binary = root
         .join("binaries")
         .join(PLATFORM)
-        .join(format!("{identifier}.so"));
+        .join(format!("{identifier}.{LIBRARY_EXTENSION}"));
     if !binary.is_file() {
         bail!(
             "no binary for this platform: {} is missing",
@@ -129,4 +161,28 @@ fn load_checked(root: &Path, description: &ModelDescription) -> Result<Library> 
     }
     // Library::load checks fmi2GetVersion == "2.0" and the types platform.
     Ok(Library::load(&binary)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn this_builds_platform_folders_are_the_standards_names() {
+        #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+        assert_eq!(
+            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
+            ("linux64", "x86_64-linux", "so")
+        );
+        #[cfg(all(target_os = "linux", target_arch = "aarch64"))]
+        assert_eq!(
+            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
+            ("aarch64-linux", "aarch64-linux", "so")
+        );
+        #[cfg(all(target_os = "windows", target_arch = "x86_64"))]
+        assert_eq!(
+            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
+            ("win64", "x86_64-windows", "dll")
+        );
+    }
 }

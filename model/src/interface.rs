@@ -27,12 +27,31 @@ pub struct Release<'a> {
     pub date_and_time: &'a str,
     /// The `binaries/` platforms of the archive, in words (documentation only).
     pub platforms: &'a str,
+    /// The compilers of the binaries, appended to `generationTool` in parentheses (`rustc
+    /// 1.95.0: linux64; rustc 1.96.0: win64, darwin64`); empty when not said.
+    pub compilers: &'a str,
+}
+
+impl Release<'_> {
+    /// `generationTool`: the `generator` with the binaries' [`Release::compilers`], in its own
+    /// parentheses or added to the ones it ends with (`legsim-fmi3 0.1.0 (rust-fmi fmi-export
+    /// 0.3; rustc 1.95.0: linux64)`).
+    pub fn generation_tool(&self, generator: &str) -> String {
+        if self.compilers.is_empty() {
+            generator.to_owned()
+        } else if let Some(open) = generator.strip_suffix(')') {
+            format!("{open}; {})", self.compilers)
+        } else {
+            format!("{generator} ({})", self.compilers)
+        }
+    }
 }
 
 /// The reproducible default: [`RELEASE_DATE_AND_TIME`], binaries for linux64 only.
 pub const DEFAULT_RELEASE: Release<'static> = Release {
     date_and_time: RELEASE_DATE_AND_TIME,
     platforms: "linux64 (x86-64 Linux) only; no Windows or macOS binaries",
+    compilers: "",
 };
 
 /// A Unix time (seconds since 1970-01-01 UTC, e.g. `SOURCE_DATE_EPOCH`) as the xs:dateTime

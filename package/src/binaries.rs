@@ -38,6 +38,11 @@ impl Build {
         }
     }
 
+    /// Whether cargo runs (not one of the prebuilt variants).
+    pub fn builds(self) -> bool {
+        matches!(self, Build::Host | Build::Portable)
+    }
+
     /// Whether the binaries are those of [`PORTABLE_TARGET`].
     pub fn portable(self) -> bool {
         matches!(self, Build::Portable | Build::PortablePrebuilt)

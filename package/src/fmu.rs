@@ -1,5 +1,6 @@
-//! One model's FMU archive: `modelDescription.xml` at the root, the shared library in
-//! `binaries/<platform>/<model identifier>.so` and, optionally, `documentation/index.html`.
+//! One model's FMU archive: `modelDescription.xml` at the root, a shared library per platform
+//! in `binaries/<platform>/<model identifier>.<so|dll|dylib>` and, optionally,
+//! `documentation/index.html`.
 
 use std::path::Path;
 
@@ -18,7 +19,8 @@ pub enum FmiVersion {
 }
 
 impl FmiVersion {
-    /// The directory below `binaries/` of an x86-64 Linux shared library.
+    /// The directory below `binaries/` of an x86-64 Linux shared library (the other
+    /// platforms' are [`crate::platform::Platform::slots`]).
     pub fn platform(self) -> &'static str {
         match self {
             FmiVersion::Fmi2 => "linux64",
@@ -38,38 +40,56 @@ impl FmiVersion {
 /// What goes into one FMU archive.
 #[derive(Debug, Clone)]
 pub struct FmuContents<'a> {
-    /// The `modelIdentifier`: the binary's name in the archive.
+    /// The `modelIdentifier`: the binaries' name in the archive.
     pub model_identifier: &'a str,
-    /// The FMI version, which names the binaries' platform directory.
-    pub version: FmiVersion,
     /// The `modelDescription.xml`.
     pub model_description: String,
-    /// The shared library's bytes.
-    pub binary: Vec<u8>,
+    /// The shared libraries, one per platform folder, in the order they are written.
+    pub binaries: Vec<Binary>,
     /// `documentation/index.html`, if the archive carries one.
     pub documentation: Option<String>,
+}
+
+/// One platform's shared library in an archive.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Binary {
+    /// The folder below `binaries/` (`linux64`, `x86_64-windows`, ...).
+    pub folder: &'static str,
+    /// The file's extension: `so`, `dll` or `dylib`.
+    pub extension: &'static str,
+    /// The library's bytes.
+    pub bytes: Vec<u8>,
+}
+
+impl Binary {
+    /// The x86-64 Linux library of an archive of `version` (`linux64` or `x86_64-linux`).
+    pub fn x86_64_linux(version: FmiVersion, bytes: Vec<u8>) -> Binary {
+        Binary {
+            folder: version.platform(),
+            extension: "so",
+            bytes,
+        }
+    }
 }
 
 impl FmuContents<'_> {
     /// The archive's entries, in the order they are written.
     fn entries(self) -> Vec<Entry> {
-        let binary = format!(
-            "binaries/{}/{}.so",
-            self.version.platform(),
-            self.model_identifier
-        );
-        let mut entries = vec![
-            Entry {
-                name: "modelDescription.xml".into(),
-                source: EntrySource::Bytes(self.model_description.into_bytes()),
-                mode: FILE_MODE,
-            },
-            Entry {
-                name: binary,
-                source: EntrySource::Bytes(self.binary),
+        let mut entries = vec![Entry {
+            name: "modelDescription.xml".into(),
+            source: EntrySource::Bytes(self.model_description.into_bytes()),
+            mode: FILE_MODE,
+        }];
+        for binary in self.binaries {
+            entries.push(Entry {
+                name: format!(
+                    "binaries/{}/{}.{}",
+                    binary.folder, self.model_identifier, binary.extension
+                ),
+                source: EntrySource::Bytes(binary.bytes),
                 mode: EXECUTABLE_MODE,
-            },
-        ];
+            });
+        }
         if let Some(html) = self.documentation {
             entries.push(Entry {
                 name: "documentation/index.html".into(),
@@ -107,9 +127,8 @@ mod tests {
     fn contents(version: FmiVersion, documentation: Option<String>) -> FmuContents<'static> {
         FmuContents {
             model_identifier: "M",
-            version,
             model_description: "<xml/>".into(),
-            binary: b"\x7fELF".to_vec(),
+            binaries: vec![Binary::x86_64_linux(version, b"\x7fELF".to_vec())],
             documentation,
         }
     }

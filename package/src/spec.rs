@@ -1,73 +1,159 @@
 //! Packaging FMUs from their specifications: build (or take) the binaries, date the release,
 //! write one archive per model.
 
+use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use legsim_model::Release;
 
 use crate::binaries::{BinaryDirs, Build, build_binaries};
-use crate::fmu::{FmiVersion, FmuContents, write_fmu};
+use crate::cross::{CrossToolchain, compiler_version};
+use crate::fmu::{Binary, FmiVersion, FmuContents, write_fmu};
+use crate::platform::{Platform, Slot, Target};
 
 /// One FMU to package: its model's generators and the cargo package of its binary.
 #[derive(Debug, Clone, Copy)]
 pub struct FmuSpec {
-    /// The `modelIdentifier`: the archive is `<id>.fmu`, its binary `<id>.so`.
+    /// The `modelIdentifier`: the archive is `<id>.fmu`, its binaries `<id>.so` (`.dll`,
+    /// `.dylib`).
     pub model_identifier: &'static str,
     /// The cargo package of the cdylib.
     pub cargo_package: &'static str,
-    /// The cdylib's file name in the target directory (`lib<crate>.so`).
-    pub library_file: &'static str,
+    /// The cdylib's library name (`impedance_controller_fmu`: cargo writes
+    /// `libimpedance_controller_fmu.so`, `impedance_controller_fmu.dll`, ...).
+    pub library: &'static str,
     /// The generator of `modelDescription.xml`.
     pub model_description: fn(&Release<'_>) -> String,
     /// The generator of `documentation/index.html`.
     pub documentation: fn(&Release<'_>) -> String,
 }
 
+/// Where the binaries of one packaging are: the host's and the cross builds' directories.
+struct Libraries {
+    /// The x86-64 Linux cdylibs (the workspace's toolchain).
+    host: PathBuf,
+    /// The cross builds' target directory (`<target>/cross`).
+    cross: PathBuf,
+    cross_tools: CrossToolchain,
+}
+
+impl Libraries {
+    /// The bytes of `spec`'s binary in `slot`: a target's library, or the two macOS libraries
+    /// joined into one universal binary.
+    fn binary(&self, spec: &FmuSpec, slot: &Slot) -> Result<Vec<u8>> {
+        let paths: Vec<PathBuf> = slot
+            .targets
+            .iter()
+            .map(|&t| self.library(spec, t))
+            .collect();
+        for path in &paths {
+            if !path.is_file() {
+                bail!(
+                    "cannot read the {} binary {} (build it, or drop --no-build)",
+                    spec.model_identifier,
+                    path.display()
+                );
+            }
+        }
+        let path = match paths.as_slice() {
+            [one] => one.clone(),
+            slices => {
+                let dir = self.cross.join(slot.folder);
+                fs::create_dir_all(&dir)
+                    .with_context(|| format!("cannot create {}", dir.display()))?;
+                let universal = dir.join(slot.targets[0].library_file(spec.library));
+                self.cross_tools.lipo(slices, &universal)?;
+                universal
+            }
+        };
+        fs::read(&path).with_context(|| format!("cannot read {}", path.display()))
+    }
+
+    fn library(&self, spec: &FmuSpec, target: Target) -> PathBuf {
+        let dir = match target {
+            Target::X86_64Linux => self.host.clone(),
+            _ => self.cross.join(target.triple()).join("release"),
+        };
+        dir.join(target.library_file(spec.library))
+    }
+}
+
 impl FmuSpec {
-    /// The archive's contents with the binary read from `lib_dir`.
+    /// The archive's contents with a binary for each of `platforms`.
     fn contents(
         &self,
         version: FmiVersion,
         release: &Release<'_>,
-        lib_dir: &Path,
+        platforms: &[Platform],
+        libraries: &Libraries,
     ) -> Result<FmuContents<'static>> {
-        let so = lib_dir.join(self.library_file);
-        let binary = fs::read(&so).with_context(|| {
-            format!(
-                "cannot read the {} binary {} (build it, or drop --no-build)",
-                self.model_identifier,
-                so.display()
-            )
-        })?;
+        let mut binaries = Vec::new();
+        for platform in platforms {
+            for slot in platform.slots(version) {
+                binaries.push(Binary {
+                    folder: slot.folder,
+                    extension: slot.targets[0].extension(),
+                    bytes: libraries.binary(self, slot)?,
+                });
+            }
+        }
         Ok(FmuContents {
             model_identifier: self.model_identifier,
-            version,
             model_description: (self.model_description)(release),
-            binary,
+            binaries,
             documentation: Some((self.documentation)(release)),
         })
     }
 }
 
 /// Builds (as `build` says) and packages the FMUs of `specs` as FMI `version` archives
-/// `out/<id>.fmu`; returns their paths in the order of `specs`. The FMI 3.0 cdylibs are built
-/// with their cargo feature `export` (rust-fmi's fmi-export, which needs libclang).
+/// `out/<id>.fmu` with a binary for each of `platforms`; returns their paths in the order of
+/// `specs`. The x86-64 Linux binaries come from the workspace's toolchain as `build` says, the
+/// others from the cross builds ([`crate::cross`]), which run unless `build` is a prebuilt
+/// variant. The FMI 3.0 cdylibs are built with their cargo feature `export` (rust-fmi's
+/// fmi-export, which needs libclang).
 pub fn package_fmus(
     specs: &[FmuSpec],
     version: FmiVersion,
     build: Build,
+    platforms: &[Platform],
     out: &Path,
 ) -> Result<Vec<PathBuf>> {
+    if platforms.is_empty() {
+        bail!("no platform to package binaries for");
+    }
+    if let Some(why) = platforms.iter().find_map(|p| p.unbuildable(version)) {
+        bail!("{why}");
+    }
     let dirs = BinaryDirs::of(build)?;
     let packages: Vec<&str> = specs.iter().map(|s| s.cargo_package).collect();
     let features = cargo_features(specs, version);
-    build_binaries(build, &packages, &dirs.target_dir, &features)?;
+    let cross_targets = cross_targets(platforms, version);
+    let libraries = Libraries {
+        host: dirs.lib_dir.clone(),
+        cross: dirs.target_dir.join("cross"),
+        cross_tools: CrossToolchain::from_env(),
+    };
+    if platforms.contains(&Platform::Linux64) {
+        build_binaries(build, &packages, &dirs.target_dir, &features)?;
+    }
+    if build.builds() {
+        for &target in &cross_targets {
+            let built = libraries
+                .cross_tools
+                .build(target, &packages, &libraries.cross, &features);
+            with_build_hint(built, &features)?;
+        }
+    }
     let date = generation_date()?;
+    let compilers = compilers(platforms, build, &cross_targets, &libraries.cross_tools)?;
+    let words = platform_words(version, build, platforms);
     let release = Release {
         date_and_time: &date,
-        platforms: platforms(version, build),
+        platforms: &words,
+        compilers: &compilers,
     };
     fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     specs
@@ -75,12 +161,60 @@ pub fn package_fmus(
         .map(|spec| {
             let fmu = out.join(format!("{}.fmu", spec.model_identifier));
             let written = spec
-                .contents(version, &release, &dirs.lib_dir)
+                .contents(version, &release, platforms, &libraries)
                 .and_then(|contents| write_fmu(contents, &fmu));
             with_build_hint(written, &features)?;
             Ok(fmu)
         })
         .collect()
+}
+
+/// The targets of `platforms` that the cross toolchain builds (all but x86-64 Linux).
+fn cross_targets(platforms: &[Platform], version: FmiVersion) -> BTreeSet<Target> {
+    platforms
+        .iter()
+        .flat_map(|p| p.slots(version))
+        .flat_map(|slot| slot.targets.iter().copied())
+        .filter(|&t| t != Target::X86_64Linux)
+        .collect()
+}
+
+/// The compilers of the binaries for `generationTool`: the workspace's rustc for linux64, the
+/// cross rustc for the others (`rustc 1.95.0: linux64; rustc 1.96.0: win64, darwin64`).
+fn compilers(
+    platforms: &[Platform],
+    build: Build,
+    cross_targets: &BTreeSet<Target>,
+    cross: &CrossToolchain,
+) -> Result<String> {
+    let mut parts = Vec::new();
+    if platforms.contains(&Platform::Linux64) {
+        parts.push(format!("{}: linux64", host_compiler(build)?));
+    }
+    if !cross_targets.is_empty() {
+        let names: Vec<&str> = platforms
+            .iter()
+            .filter(|&&p| p != Platform::Linux64)
+            .map(|p| p.name())
+            .collect();
+        parts.push(format!(
+            "{}: {}",
+            cross.compiler_version()?,
+            names.join(", ")
+        ));
+    }
+    Ok(parts.join("; "))
+}
+
+/// The rustc of the x86-64 Linux binaries: the one cargo builds with when it builds them (RUSTC,
+/// else `rustc` in the workspace), else the one this executable was built with (prebuilt
+/// binaries sit next to it, built by the same `cargo build`).
+fn host_compiler(build: Build) -> Result<String> {
+    if build.builds() {
+        let rustc = std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
+        return compiler_version(Path::new(&rustc));
+    }
+    Ok(env!("LEGSIM_PACKAGE_RUSTC").to_owned())
 }
 
 /// The cargo features the binaries of `version` need: `<package>/export` for FMI 3.0.
@@ -109,20 +243,29 @@ fn with_build_hint(result: Result<()>, features: &[String]) -> Result<()> {
 }
 
 /// The documentation's words on the `binaries/` platforms of the archives.
-fn platforms(version: FmiVersion, build: Build) -> &'static str {
-    match (version, build.portable()) {
-        (FmiVersion::Fmi3, _) => {
-            "x86_64-linux (FMI 3.0 platform tuple; x86-64 Linux); no Windows or macOS binaries"
-        }
-        (FmiVersion::Fmi2, true) => {
-            "linux64 (x86-64 Linux with glibc 2.17 or newer, manylinux2014); no Windows or \
-             macOS binaries"
-        }
-        (FmiVersion::Fmi2, false) => {
-            "linux64 (x86-64 Linux, built for the glibc of the build machine); no Windows or \
-             macOS binaries"
-        }
+fn platform_words(version: FmiVersion, build: Build, platforms: &[Platform]) -> String {
+    let mut words: Vec<String> = Vec::new();
+    for &platform in platforms {
+        let folders: Vec<&str> = platform.slots(version).iter().map(|s| s.folder).collect();
+        let describe = match (platform, version, build.portable()) {
+            (Platform::Linux64, _, true) => "x86-64 Linux with glibc 2.17 or newer, manylinux2014",
+            (Platform::Linux64, _, false) => {
+                "x86-64 Linux, built for the glibc of the build machine"
+            }
+            _ => platform.describe(version),
+        };
+        words.push(format!("{} ({describe})", folders.join(", ")));
     }
+    let missing: Vec<&str> = Platform::ALL
+        .iter()
+        .filter(|p| !platforms.contains(p))
+        .map(|p| p.name())
+        .collect();
+    let mut text = words.join("; ");
+    if !missing.is_empty() {
+        text.push_str(&format!("; no binaries for {}", missing.join(", ")));
+    }
+    text
 }
 
 /// `generationDateAndTime`: the date of `SOURCE_DATE_EPOCH` if set (reproducible builds),

@@ -78,19 +78,41 @@ def test_is_an_x86_64_shared_object(binary):
     assert int.from_bytes(header[18:20], "little") == 62, "not x86-64 (EM_X86_64)"
 
 
-def test_the_archives_carry_linux64_only(fmu_dir):
-    for model in MODELS:
-        with zipfile.ZipFile(fmu_dir / f"{model}.fmu") as z:
-            platforms = {n.split("/")[1] for n in z.namelist()
-                         if n.startswith("binaries/") and n.count("/") >= 2 and not n.endswith("/")}
-        assert platforms == {"linux64"}, (model, platforms)
+PLATFORM_FILES = {"linux64": "so", "win64": "dll", "darwin64": "dylib", "aarch64-linux": "so"}
 
 
-def test_documentation_states_the_platforms(fmu_dir):
+def _platforms(fmu):
+    with zipfile.ZipFile(fmu) as z:
+        return {n.split("/")[1]: n for n in z.namelist()
+                if n.startswith("binaries/") and n.count("/") >= 2 and not n.endswith("/")}
+
+
+def test_the_archives_carry_each_platform_in_its_folder(fmu_dir):
+    """linux64 always; the others as `--platforms` packaged them (tests/run: all), each named
+    `<modelIdentifier>.<ext>` in FMI 2.0's folder (FMI 3.0's for ARM Linux)."""
     for model in MODELS:
-        with zipfile.ZipFile(fmu_dir / f"{model}.fmu") as z:
+        platforms = _platforms(fmu_dir / f"{model}.fmu")
+        assert "linux64" in platforms, (model, platforms)
+        for folder, name in platforms.items():
+            assert folder in PLATFORM_FILES, (model, folder)
+            assert name == f"binaries/{folder}/{model}.{PLATFORM_FILES[folder]}", name
+
+
+def test_documentation_and_generation_tool_state_the_platforms(fmu_dir):
+    for model in MODELS:
+        fmu = fmu_dir / f"{model}.fmu"
+        with zipfile.ZipFile(fmu) as z:
             html = z.read("documentation/index.html").decode()
-        assert "linux64" in html and "no Windows or macOS binaries" in html, model
+            xml = z.read("modelDescription.xml").decode()
+        for folder in _platforms(fmu):
+            assert folder in html, (model, folder)
+        missing = sorted(set(PLATFORM_FILES) - set(_platforms(fmu)))
+        if missing:
+            assert f"no binaries for {', '.join(missing)}" in html, model
+        tool = re.search(r'generationTool="([^"]*)"', xml).group(1)
+        assert re.search(r"rustc \d+\.\d+\.\d+: linux64", tool), tool
+        if len(_platforms(fmu)) > 1:
+            assert re.search(r"; rustc \d+\.\d+\.\d+: (win64|darwin64|aarch64-linux)", tool), tool
         assert "glibc 2.17" in html, (
             f"{model}: the documentation does not state the glibc 2.17 baseline "
             "(packaged without --portable?)"

@@ -1,6 +1,7 @@
-//! Packs the FirstOrder and Gain test models from already built cdylibs (e.g. the release
-//! ones of `cargo build --release --workspace`) as `FirstOrder.fmu` and `Gain.fmu`, for the
-//! master-overhead benchmark (tools/bench).
+//! Packs the FirstOrder, Gain and Faulty test models from already built cdylibs (e.g. the
+//! release ones of `cargo build --release --workspace`) as `FirstOrder.fmu`, `Gain.fmu` and
+//! `Faulty.fmu`: the first two for the master-overhead benchmark (tools/bench), Faulty's
+//! description for the Windows panic test (tests/python/test_cross_platform.py).
 //!
 //! `cargo run --release -p legsim-test-models --example pack_release -- LIB_DIR OUT_DIR`
 
@@ -22,6 +23,10 @@ fn main() {
         (
             "liblegsim_test_fmu_gain.so",
             legsim_test_models::harness::pack_fmu::<legsim_test_models::Gain>,
+        ),
+        (
+            "liblegsim_test_fmu_faulty.so",
+            legsim_test_models::harness::pack_fmu::<legsim_test_models::Faulty>,
         ),
     ] {
         let so = lib_dir.join(lib);

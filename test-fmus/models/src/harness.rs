@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use fmi2::Model;
 use fmi2::description::DEFAULT_RELEASE;
-use legsim_package::{FmiVersion, FmuContents, write_fmu};
+use legsim_package::{Binary, FmiVersion, FmuContents, write_fmu};
 
 /// The workspace root (this crate lives in `<root>/test-fmus/models`).
 pub fn workspace_root() -> PathBuf {
@@ -134,9 +134,11 @@ pub fn pack_fmu_with_description(binary: &Path, id: &str, xml: &str, out: &Path)
 fn write_test_fmu(version: FmiVersion, binary: &Path, id: &str, xml: &str, out: &Path) {
     let contents = FmuContents {
         model_identifier: id,
-        version,
         model_description: xml.to_owned(),
-        binary: fs::read(binary).expect("read cdylib"),
+        binaries: vec![Binary::x86_64_linux(
+            version,
+            fs::read(binary).expect("read cdylib"),
+        )],
         documentation: None,
     };
     if let Err(e) = write_fmu(contents, out) {

@@ -12,7 +12,7 @@ use impedance_controller::Controller;
 use legsim_model::{Model, Release};
 use prosthesis_plant::Plant;
 
-use legsim_package::{Build, FmiVersion, FmuSpec, package_fmus};
+use legsim_package::{Build, FmiVersion, FmuSpec, Platform, package_fmus};
 
 /// The FMI 2.0 FMUs: the cdylibs of `fmu-controller/fmu` and `fmu-plant/fmu`.
 pub fn shipped_fmus() -> [FmuSpec; 2] {
@@ -21,14 +21,14 @@ pub fn shipped_fmus() -> [FmuSpec; 2] {
         FmuSpec {
             model_identifier: "ImpedanceController",
             cargo_package: "impedance-controller-fmu",
-            library_file: "libimpedance_controller_fmu.so",
+            library: "impedance_controller_fmu",
             model_description: model_description_xml_for::<Controller>,
             documentation: documentation_html_for::<Controller>,
         },
         FmuSpec {
             model_identifier: "ProsthesisPlant",
             cargo_package: "prosthesis-plant-fmu",
-            library_file: "libprosthesis_plant_fmu.so",
+            library: "prosthesis_plant_fmu",
             model_description: model_description_xml_for::<Plant>,
             documentation: documentation_html_for::<Plant>,
         },
@@ -43,14 +43,14 @@ pub fn fmi3_fmus() -> [FmuSpec; 2] {
         FmuSpec {
             model_identifier: "ImpedanceController",
             cargo_package: "impedance-controller-fmi3",
-            library_file: "libimpedance_controller_fmi3.so",
+            library: "impedance_controller_fmi3",
             model_description: model_description_xml_for::<Controller>,
             documentation: fmi3_documentation_for::<Controller>,
         },
         FmuSpec {
             model_identifier: "ProsthesisPlant",
             cargo_package: "prosthesis-plant-fmi3",
-            library_file: "libprosthesis_plant_fmi3.so",
+            library: "prosthesis_plant_fmi3",
             model_description: model_description_xml_for::<Plant>,
             documentation: fmi3_documentation_for::<Plant>,
         },
@@ -84,12 +84,22 @@ pub fn package_all(out: &Path, build: bool) -> Result<Vec<PathBuf>> {
     package_with(out, Build::from_flags(build, false))
 }
 
-/// [`package_all`] with the binaries obtained as `build` says.
+/// [`package_all`] with the binaries obtained as `build` says, for x86-64 Linux.
 pub fn package_with(out: &Path, build: Build) -> Result<Vec<PathBuf>> {
-    package_fmus(&shipped_fmus(), FmiVersion::Fmi2, build, out)
+    package_for(out, FmiVersion::Fmi2, build, &[Platform::Linux64])
 }
 
-/// Builds (as `build` says) and packages the FMI 3.0 variants into `out`; returns the paths.
-pub fn package_fmi3_with(out: &Path, build: Build) -> Result<Vec<PathBuf>> {
-    package_fmus(&fmi3_fmus(), FmiVersion::Fmi3, build, out)
+/// Builds (as `build` says) and packages the shipped FMUs of `version` into `out` with binaries
+/// for `platforms`; returns the paths.
+pub fn package_for(
+    out: &Path,
+    version: FmiVersion,
+    build: Build,
+    platforms: &[Platform],
+) -> Result<Vec<PathBuf>> {
+    let specs = match version {
+        FmiVersion::Fmi2 => shipped_fmus(),
+        FmiVersion::Fmi3 => fmi3_fmus(),
+    };
+    package_fmus(&specs, version, build, platforms, out)
 }

@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod cross_build;
 mod demo;
 mod device;
 mod estimate;
@@ -31,6 +32,9 @@ enum Command {
     /// Build (release) and package ImpedanceController.fmu and ProsthesisPlant.fmu into DIR
     /// (FMI 2.0; FMI 3.0 with --fmi3).
     Fmu(package::Args),
+    /// Build (or test) workspace packages for Windows, macOS or ARM64 Linux with the cross
+    /// toolchain of `legsim fmu --platforms` (e.g. legsim itself for the prosthesis's computer).
+    CrossBuild(cross_build::Args),
     /// Run an SSP system with the built-in co-simulation master.
     Run(run::Args),
     /// The paper's treadmill experiment in co-simulation: all four sets, plots, findings.
@@ -64,6 +68,7 @@ fn main() -> std::process::ExitCode {
     }
     let result = match cli.command {
         Command::Fmu(a) => package::run(a),
+        Command::CrossBuild(a) => cross_build::run(a),
         Command::Run(a) => run::run(a),
         Command::Demo(a) => demo::run(a),
         Command::Estimate(a) => estimate::run(a),

@@ -25,7 +25,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use legsim_demo::pack::{pack_with_paper_sets, treadmill_dir};
 use legsim_demo::shipped;
-use legsim_package::Build;
+use legsim_package::{Build, FmiVersion, Platform};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -43,6 +43,42 @@ pub struct Args {
     /// needs libclang) instead of the FMI 2.0 ones; same file names, so use another --out.
     #[arg(long)]
     pub fmi3: bool,
+    /// The platforms whose binaries the FMUs carry: `all` or a comma-separated list of linux64,
+    /// win64, darwin64 and aarch64-linux. All but linux64 are cross-built with Debian's Rust
+    /// (rustc-web, rust-web-src), MinGW-w64, zig and llvm-lipo (docs/PORTABILITY.md); FMI 2.0
+    /// has no name for ARM Linux, so its binary goes in FMI 3.0's `aarch64-linux`.
+    #[arg(long, default_value = "linux64", value_parser = parse_platforms)]
+    pub platforms: Platforms,
+}
+
+/// The platforms of `--platforms`, and whether they were given as `all`.
+#[derive(Debug, Clone)]
+pub struct Platforms(pub Vec<Platform>, pub bool);
+
+pub fn parse_platforms(text: &str) -> Result<Platforms, String> {
+    let all = text.split(',').any(|name| name.trim() == "all");
+    Platform::parse_list(text)
+        .map(|list| Platforms(list, all))
+        .map_err(|e| e.to_string())
+}
+
+/// The platforms to package for `version`: as given, except that `all` leaves out the ones that
+/// cannot be built here for this version, with a note saying why (named, they are refused).
+fn platforms_for(platforms: &Platforms, version: FmiVersion) -> Vec<Platform> {
+    let Platforms(list, all) = platforms;
+    if !all {
+        return list.clone();
+    }
+    list.iter()
+        .copied()
+        .filter(|p| match p.unbuildable(version) {
+            Some(why) => {
+                eprintln!("legsim fmu: no {p} binaries: {why}");
+                false
+            }
+            None => true,
+        })
+        .collect()
 }
 
 /// `legsim fmu`'s files under the output rule: `--out` a directory, the FMUs and the packed
@@ -64,11 +100,13 @@ fn fmu_paths(out: &std::path::Path) -> legsim_cosim::output::Paths {
 pub fn run(args: Args) -> Result<()> {
     fmu_paths(&args.out).check()?;
     let build = Build::from_flags(!args.no_build, args.portable);
-    let paths = if args.fmi3 {
-        shipped::package_fmi3_with(&args.out, build)?
+    let version = if args.fmi3 {
+        FmiVersion::Fmi3
     } else {
-        shipped::package_with(&args.out, build)?
+        FmiVersion::Fmi2
     };
+    let platforms = platforms_for(&args.platforms, version);
+    let paths = shipped::package_for(&args.out, version, build, &platforms)?;
     let ssp = args.out.join("treadmill.ssp");
     pack_with_paper_sets(&treadmill_dir(), &paths, &ssp)?;
     for p in paths.iter().chain([&ssp]) {

@@ -1,0 +1,59 @@
+//! `legsim cross-build --platforms aarch64-linux -p legsim`: any workspace package built (or, with
+//! `--test`, tested) for another platform with the cross toolchain `legsim fmu --platforms`
+//! uses ([`legsim_package::cross`]): the device runtime for the prosthesis's ARM computer, the
+//! model crates' tests under wine and qemu. The artefacts land in `<target>/cross/<triple>/release`.
+
+use anyhow::{Result, bail};
+use legsim_package::binaries::BinaryDirs;
+use legsim_package::{Build, CargoCommand, CrossToolchain, Platform, Target};
+
+use crate::package::{Platforms, parse_platforms};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The platforms to build for: `all` or a comma-separated list of win64, darwin64 and
+    /// aarch64-linux (linux64 is the host's: use cargo).
+    #[arg(long, value_parser = parse_platforms)]
+    pub platforms: Platforms,
+    /// The workspace packages to build.
+    #[arg(short = 'p', long = "package", required = true)]
+    pub packages: Vec<String>,
+    /// Run the packages' tests instead (Windows under wine, ARM64 Linux under qemu-user).
+    #[arg(long)]
+    pub test: bool,
+}
+
+pub fn run(args: Args) -> Result<()> {
+    if args.platforms.0.contains(&Platform::Linux64) {
+        bail!("linux64 is this machine's platform: build it with cargo, not cross-build");
+    }
+    let command = if args.test {
+        CargoCommand::Test
+    } else {
+        CargoCommand::Build
+    };
+    let cross_dir = BinaryDirs::of(Build::HostPrebuilt)?
+        .target_dir
+        .join("cross");
+    let packages: Vec<&str> = args.packages.iter().map(String::as_str).collect();
+    let tools = CrossToolchain::from_env();
+    let mut targets: Vec<Target> = args
+        .platforms
+        .0
+        .iter()
+        .flat_map(|p| p.slots(legsim_package::FmiVersion::Fmi3))
+        .flat_map(|slot| slot.targets.iter().copied())
+        .collect();
+    targets.sort();
+    targets.dedup();
+    for target in targets {
+        tools.cargo(target, command, &packages, &cross_dir, &[])?;
+        if command == CargoCommand::Build {
+            println!(
+                "{}",
+                cross_dir.join(target.triple()).join("release").display()
+            );
+        }
+    }
+    Ok(())
+}
