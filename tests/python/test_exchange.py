@@ -77,6 +77,13 @@ def test_documentation_explains_every_variable(fmu_dir, model):
 
 # --- legsim info ----------------------------------------------------------------------------
 
+def carried_platforms(fmu):
+    """The `binaries/` folders of an archive that hold a file (what `legsim info` lists)."""
+    with zipfile.ZipFile(fmu) as z:
+        return sorted({n.split("/")[1] for n in z.namelist()
+                       if n.startswith("binaries/") and n.count("/") >= 2 and not n.endswith("/")})
+
+
 @pytest.mark.parametrize("model", MODELS)
 def test_info_reports_what_the_fmu_declares(legsim, fmu_dir, model):
     fmu = fmu_dir / f"{model}.fmu"
@@ -84,7 +91,8 @@ def test_info_reports_what_the_fmu_declares(legsim, fmu_dir, model):
     info = json.loads(run(legsim, "info", fmu, "--json").stdout)
     assert info["guid"] == md.guid
     assert info["version"] == md.version and info["license"] == md.license
-    assert info["platforms"] == ["linux64"]
+    assert "linux64" in info["platforms"]
+    assert info["platforms"] == carried_platforms(fmu)  # tests/run packs all four
     assert dict(info["co_simulation"])["modelIdentifier"] == model
     assert info["model_exchange"] is None
     by_name = {v["name"]: v for v in info["variables"]}
@@ -156,7 +164,7 @@ def test_info_reports_the_system_and_its_parameter_sets(legsim, treadmill_ssp):
     info = json.loads(run(legsim, "info", treadmill_ssp, "--json").stdout)
     assert [c["name"] for c in info["components"]] == ["controller", "plant"]
     for c in info["components"]:
-        assert c["fmu"]["platforms"] == ["linux64"] and c["fmu"]["guid"].startswith("{")
+        assert "linux64" in c["fmu"]["platforms"] and c["fmu"]["guid"].startswith("{")
     sets = [(p["name"], p["bound_on"]) for p in info["parameter_sets"]]
     assert ("gait", "system") in sets
     controller_sets = [n for n, on in sets if on == "controller"]
