@@ -315,8 +315,11 @@ mod tests {
             ("A", Exposure::Adapted)
         );
         assert_eq!(adapted.extra.len(), neuromuscular_subject::reflex::COUNT);
-        for other in [vec![], vec!["plant.subject=0".to_owned()]] {
-            options.params = other;
+        // The default is the neuromuscular subject; the prescribed ones run no adapted runs.
+        options.params = vec![];
+        assert_eq!(names(&options).len(), 8);
+        for other in ["plant.subject=0", "plant.subject=1"] {
+            options.params = vec![other.to_owned()];
             assert_eq!(names(&options), ["A", "B", "C", "D"]);
         }
     }

@@ -19,9 +19,10 @@
 //! - **Numerics**: the body's substep is [`SUBSTEP`], the one every committed gains file was
 //!   found with (their provenance), so that a run is the walk the gains were scored on.
 //!
-//! `--param plant.subject=2` selects this subject; without it (and with `plant.subject=0` or 1)
-//! the demo runs the plant's prescribed subjects as before: the paper's 1.3 s stride, no
-//! warm-up, no adapted runs ([`DEFAULT_SUBJECT`]).
+//! This subject is the demo's default ([`DEFAULT_SUBJECT`]); `--param plant.subject=0` (or 1)
+//! runs the plant's prescribed subjects instead: the paper's 1.3 s stride, no warm-up, no
+//! adapted runs. The plant FMU's own default stays the prescribed limb (its `subject`
+//! parameter, 0): a system that loads it alone, a sweep or a tuning runs that.
 
 use anyhow::{Result, bail};
 use legsim_gait::{Columns, Table};
@@ -30,10 +31,10 @@ use neuromuscular_subject::reflex::Gains;
 /// The plant's code of the neuromuscular amputee (`plant.subject`).
 pub const NEUROMUSCULAR: i64 = 2;
 
-/// The demo's subject without a `--param plant.subject=N`: the plant's own default, the
-/// prescribed residual limb, until the neuromuscular subject's OpenSim export and whole-body
-/// figures are in (issue 28); `--param plant.subject=2` runs this module's experiment.
-pub const DEFAULT_SUBJECT: i64 = 0;
+/// The demo's subject without a `--param plant.subject=N`: the neuromuscular amputee (issue
+/// 28: its adapted subjects of all four sets walk their 20 strides); `--param plant.subject=0`
+/// runs the plant's own default, the prescribed residual limb, for comparison.
+pub const DEFAULT_SUBJECT: i64 = 2;
 
 /// The subject's own stride before the paper's controller (s): the amputee with the ideal
 /// ankle on the committed gains, 0.7 m/s (tools/subject known answer 1.578 s, rounded as the

@@ -41,7 +41,16 @@ pub fn apply(
         return Ok(());
     }
     let p = Protocol::PAPER;
-    let mut params = legsim_demo::simulate::subject_params(&base.params);
+    // The demo's default subject, the neuromuscular amputee, walks only with the gains adapted
+    // to each paper set (first exposure falls within 3 s), which a sweep or a tuning over the
+    // controller's parameters has not: they run the plant's prescribed limb unless the user
+    // names a subject, whose parameters then follow the demo's.
+    let named_subject = base.params.iter().any(|p| p.starts_with("plant.subject="));
+    let mut params = if named_subject {
+        legsim_demo::simulate::subject_params(&base.params)
+    } else {
+        Vec::new()
+    };
     let applied = p.params();
     params.extend(applied.iter().map(|a| a.assignment.clone()));
     params.extend(base.params.iter().cloned());
@@ -56,6 +65,13 @@ pub fn apply(
     );
     for a in &applied {
         eprintln!("  {}   ({})", a.assignment, a.source);
+    }
+    if !named_subject {
+        eprintln!(
+            "  the plant's own subject, the prescribed limb (the demo's neuromuscular subject \
+             walks only with gains adapted to each paper set; plant.subject=2 runs its first \
+             exposure)"
+        );
     }
     Ok(())
 }

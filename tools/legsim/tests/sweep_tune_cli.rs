@@ -554,9 +554,10 @@ fn a_tuned_value_on_its_bound_is_reported() {
 }
 
 /// One protocol (issue 33, item 2): a one-point sweep of set B on the demo's own treadmill
-/// runs what the demo runs (the paper's protocol by default, printed with each parameter), so
-/// its push-off power equals the demo's to the bit; `--protocol none` runs the system's own
-/// defaults, which differ.
+/// runs what the demo runs on the same subject (the paper's protocol by default, printed with
+/// each parameter; a sweep's subject is the plant's prescribed limb, the demo's with
+/// `plant.subject=0`), so its push-off power equals the demo's to the bit; `--protocol none`
+/// runs the system's own defaults, which differ.
 #[test]
 fn a_sweep_point_of_set_b_is_the_demos_run_of_set_b() {
     let dir = tempfile::tempdir().unwrap();
@@ -568,6 +569,8 @@ fn a_sweep_point_of_set_b_is_the_demos_run_of_set_b() {
         "--paper-only",
         "--set",
         "B",
+        "--param",
+        "plant.subject=0",
         "--out",
         demo,
     ]));
