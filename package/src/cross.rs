@@ -88,11 +88,18 @@ impl CrossToolchain {
         target_dir: &Path,
         features: &[String],
     ) -> Result<()> {
-        self.cargo(target, CargoCommand::Build, packages, target_dir, features)
+        self.cargo(
+            target,
+            CargoCommand::Build,
+            packages,
+            target_dir,
+            features,
+            &[],
+        )
     }
 
-    /// Runs `cargo build` or `cargo test` of `packages` (release, cargo `features`) for `target`
-    /// into `target_dir`. The tests run under [`runner`]: wine for Windows, qemu-user for ARM64
+    /// Runs `cargo build` or `cargo test` of `packages` (release, cargo `features`, then the
+    /// `extra` arguments) for `target` into `target_dir`. The tests run under [`runner`]: wine for Windows, qemu-user for ARM64
     /// Linux (macOS binaries cannot run here).
     pub fn cargo(
         &self,
@@ -101,6 +108,7 @@ impl CrossToolchain {
         packages: &[&str],
         target_dir: &Path,
         features: &[String],
+        extra: &[String],
     ) -> Result<()> {
         let mut cmd = self.command(target, command);
         if command == CargoCommand::Test {
@@ -120,6 +128,7 @@ impl CrossToolchain {
         if !features.is_empty() {
             cmd.arg("--features").arg(features.join(","));
         }
+        cmd.args(extra);
         let what = command.name();
         let status = cmd.status().with_context(|| {
             format!(

@@ -79,7 +79,12 @@ typedef struct {
 static void logger(void *env, const char *name, fmi2Status status, const char *category,
                    const char *message, ...) {
     (void)env;
-    fprintf(stderr, "[%s %d %s] %s\n", name, status, category, message);
+    va_list args;
+    va_start(args, message);
+    fprintf(stderr, "[%s %d %s] ", name, status, category);
+    vfprintf(stderr, message, args);
+    fprintf(stderr, "\n");
+    va_end(args);
 }
 
 static const callbacks_t CALLBACKS = {logger, calloc, free, NULL, NULL};

@@ -215,7 +215,12 @@ def test_a_panicking_windows_fmu_returns_an_error_and_the_process_lives(drivers,
     run = _wine(drivers, ["panic", dll, guid, refs["mode"], refs["fail_time"]], tmp_path_factory,
                 cwd=drivers)
     assert run.returncode == 0, run.stdout + run.stderr[-2000:]
-    assert "injected panic" in run.stderr, run.stderr[-2000:]
+    # fmi2Error (3) for the step that panicked and for the next call, the instance in its error
+    # state, both said through the master's logger, and the process goes on.
+    assert "panicking FMU: status 3" in run.stdout and "after it: status 3" in run.stdout
+    assert "panic: injected panic" in run.stderr and "in the error state" in run.stderr, \
+        run.stderr[-2000:]
+    assert "illegal call sequence" in run.stderr, run.stderr[-2000:]
     assert "the process lived" in run.stdout
 
 

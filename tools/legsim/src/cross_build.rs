@@ -21,6 +21,9 @@ pub struct Args {
     /// Run the packages' tests instead (Windows under wine, ARM64 Linux under qemu-user).
     #[arg(long)]
     pub test: bool,
+    /// Further cargo arguments, after `--` (e.g. `-- --lib` for the unit tests alone).
+    #[arg(last = true)]
+    pub cargo_args: Vec<String>,
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -47,7 +50,14 @@ pub fn run(args: Args) -> Result<()> {
     targets.sort();
     targets.dedup();
     for target in targets {
-        tools.cargo(target, command, &packages, &cross_dir, &[])?;
+        tools.cargo(
+            target,
+            command,
+            &packages,
+            &cross_dir,
+            &[],
+            &args.cargo_args,
+        )?;
         if command == CargoCommand::Build {
             println!(
                 "{}",
