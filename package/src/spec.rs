@@ -189,7 +189,7 @@ fn compilers(
 ) -> Result<String> {
     let mut parts = Vec::new();
     if platforms.contains(&Platform::Linux64) {
-        parts.push(format!("{}: linux64", host_compiler(build)?));
+        parts.push(format!("{}: linux64", host_compiler(build)));
     }
     if !cross_targets.is_empty() {
         let names: Vec<&str> = platforms
@@ -208,13 +208,15 @@ fn compilers(
 
 /// The rustc of the x86-64 Linux binaries: the one cargo builds with when it builds them (RUSTC,
 /// else `rustc` in the workspace), else the one this executable was built with (prebuilt
-/// binaries sit next to it, built by the same `cargo build`).
-fn host_compiler(build: Build) -> Result<String> {
-    if build.builds() {
-        let rustc = std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
-        return compiler_version(Path::new(&rustc));
+/// binaries sit next to it, built by the same `cargo build`; also when no rustc answers: the
+/// packaging does not fail for a word of its description).
+fn host_compiler(build: Build) -> String {
+    let built_with = || env!("LEGSIM_PACKAGE_RUSTC").to_owned();
+    if !build.builds() {
+        return built_with();
     }
-    Ok(env!("LEGSIM_PACKAGE_RUSTC").to_owned())
+    let rustc = std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
+    compiler_version(Path::new(&rustc)).unwrap_or_else(|_| built_with())
 }
 
 /// The cargo features the binaries of `version` need: `<package>/export` for FMI 3.0.
