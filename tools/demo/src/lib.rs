@@ -387,7 +387,8 @@ impl Analysis {
                 foot_off: foot_off(&self.summaries, set),
             })
             .collect();
-        plot::gait_cycle_png(&written.gait_cycle_png, &series, normative)?;
+        let exposure = (!self.adapted.is_empty()).then_some("first exposure");
+        plot::gait_cycle_png(&written.gait_cycle_png, exposure, &series, normative)?;
         if !self.adapted_cycles.is_empty() {
             let series: Vec<plot::Series> = self
                 .adapted_cycles
@@ -400,6 +401,7 @@ impl Analysis {
                 .collect();
             plot::gait_cycle_png(
                 &options.out.join("gait_cycle_adapted.png"),
+                Some("adapted"),
                 &series,
                 normative,
             )?;

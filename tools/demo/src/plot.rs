@@ -165,8 +165,14 @@ pub fn colour(index: usize) -> RGBColor {
 }
 
 /// Write the three-panel figure to `path` (PNG, replaced whole or left as it was), the
-/// normative band behind the sets when `normative` is given.
-pub fn gait_cycle_png(path: &Path, series: &[Series], normative: Option<Normative>) -> Result<()> {
+/// normative band behind the sets when `normative` is given; `exposure` names the subject's
+/// (`first exposure`, `adapted`) at the title's start.
+pub fn gait_cycle_png(
+    path: &Path,
+    exposure: Option<&str>,
+    series: &[Series],
+    normative: Option<Normative>,
+) -> Result<()> {
     register_font_file(&font_path())?;
     let bands = match normative {
         Some(n) => Some(
@@ -177,14 +183,31 @@ pub fn gait_cycle_png(path: &Path, series: &[Series], normative: Option<Normativ
         ),
         None => None,
     };
-    legsim_sweep::png::write_atomic(path, SIZE, |root| draw(root, series, bands.as_deref()))
+    let title = title(exposure, series.is_empty());
+    legsim_sweep::png::write_atomic(path, SIZE, |root| {
+        draw(root, &title, series, bands.as_deref())
+    })
 }
 
-fn draw(root: &Area, series: &[Series], bands: Option<&[Band]>) -> Result<()> {
+/// The figure's title: what it shows, or, when no set completed a stride, that it shows none.
+fn title(exposure: Option<&str>, empty: bool) -> String {
+    let what = if empty {
+        "no set completed a stride (summary.json's walks say how each run ended); the normative \
+         band alone"
+            .to_owned()
+    } else {
+        "mean ± SD over the last strides (ticks: each set's measured foot-off; dotted: the \
+         controller's section ends 13 %, 40 % and stance_end 63 %)"
+            .to_owned()
+    };
+    match exposure {
+        Some(exposure) => format!("Treadmill experiment, {exposure}: {what}"),
+        None => format!("Treadmill experiment in co-simulation: {what}"),
+    }
+}
+
+fn draw(root: &Area, title: &str, series: &[Series], bands: Option<&[Band]>) -> Result<()> {
     root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
-    let title = "Treadmill experiment in co-simulation: mean ± SD over the last strides (ticks: \
-                 each set's measured foot-off; dotted: the controller's section ends 13 %, 40 % \
-                 and stance_end 63 %)";
     let root = root
         .titled(title, (FONT_FAMILY, 22))
         .map_err(|e| anyhow!("{e}"))?;
@@ -352,6 +375,7 @@ mod tests {
         let path = dir.path().join("gait_cycle.png");
         gait_cycle_png(
             &path,
+            None,
             &[
                 Series {
                     set: "A",
