@@ -153,13 +153,17 @@ fn cargo_command(zig_target: Option<&str>) -> Command {
         }
         Some(target) => {
             cmd.args(["zigbuild", "--target", target]);
-            // cargo-zigbuild runs zig as `python3 -m ziglang` when zig is not on PATH; point
-            // it at the workspace venv when that has the ziglang package.
-            let venv_python = workspace_root().join(".venv/bin/python");
-            if std::env::var_os("CARGO_ZIGBUILD_PYTHON_PATH").is_none() && venv_python.is_file() {
-                cmd.env("CARGO_ZIGBUILD_PYTHON_PATH", venv_python);
-            }
+            zig_from_venv(&mut cmd);
         }
     }
     cmd
+}
+
+/// cargo-zigbuild runs zig as `python3 -m ziglang` when zig is not on PATH: point it at the
+/// workspace venv when that has one (and the user has not chosen a python).
+pub(crate) fn zig_from_venv(cmd: &mut Command) {
+    let venv_python = workspace_root().join(".venv/bin/python");
+    if std::env::var_os("CARGO_ZIGBUILD_PYTHON_PATH").is_none() && venv_python.is_file() {
+        cmd.env("CARGO_ZIGBUILD_PYTHON_PATH", venv_python);
+    }
 }

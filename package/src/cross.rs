@@ -28,7 +28,7 @@ use std::process::Command;
 
 use anyhow::{Context, Result, bail};
 
-use crate::binaries::workspace_root;
+use crate::binaries::{PORTABLE_TARGET, workspace_root, zig_from_venv};
 use crate::platform::Target;
 
 /// The tools of the cross builds.
@@ -166,11 +166,7 @@ impl CrossToolchain {
                 cmd.args([subcommand, "--target", &zig_target(target)]);
                 // cargo-zigbuild runs the cargo of CARGO: Debian's, not rustup's.
                 cmd.env("CARGO", &self.cargo);
-                let venv_python = workspace_root().join(".venv/bin/python");
-                if std::env::var_os("CARGO_ZIGBUILD_PYTHON_PATH").is_none() && venv_python.is_file()
-                {
-                    cmd.env("CARGO_ZIGBUILD_PYTHON_PATH", venv_python);
-                }
+                zig_from_venv(&mut cmd);
                 cmd
             }
         };
@@ -327,12 +323,27 @@ fn clang_resource_include() -> Option<PathBuf> {
         .find(|include| include.join("stddef.h").is_file())
 }
 
-/// cargo-zigbuild's target: the triple, with the glibc version for Linux.
+/// cargo-zigbuild's target: the triple, with the x86-64 `--portable` build's glibc baseline
+/// for Linux.
 fn zig_target(target: Target) -> String {
+    let glibc = PORTABLE_TARGET
+        .rsplit_once("gnu")
+        .map_or("", |(_, version)| version);
     match target {
-        Target::Aarch64Linux | Target::X86_64Linux => format!("{}.2.17", target.triple()),
+        Target::Aarch64Linux | Target::X86_64Linux => format!("{}{glibc}", target.triple()),
         _ => target.triple().to_owned(),
     }
+}
+
+/// The cross builds' own target directory in the workspace's `target_dir`: `<target>/cross`
+/// (the two compilers would otherwise rebuild each other's artefacts at every switch).
+pub fn cross_target_dir(target_dir: &Path) -> PathBuf {
+    target_dir.join("cross")
+}
+
+/// Where cargo writes `target`'s release artefacts in the cross target directory `cross_dir`.
+pub fn release_dir(cross_dir: &Path, target: Target) -> PathBuf {
+    cross_dir.join(target.triple()).join("release")
 }
 
 /// The first macOS release of each architecture a binary supports: 10.12 (Sierra, rustc's own

@@ -13,6 +13,7 @@
 //! `aarch64-linux` (fmpy 0.3 on ARM looks for an FMI 2.0 binary in `linux64`, the x86-64
 //! folder, which cannot hold both: there use the FMI 3.0 FMU, or fmpy's `libraryPath`).
 
+use std::collections::BTreeSet;
 use std::fmt;
 
 use anyhow::{Result, bail};
@@ -195,6 +196,17 @@ impl Platform {
             (Platform::Aarch64Linux, FmiVersion::Fmi3) => "ARM64 Linux with glibc 2.17 or newer",
         }
     }
+}
+
+/// The Rust targets the cross toolchain builds for `platforms` (all but x86-64 Linux, the
+/// host's), each once.
+pub fn cross_targets(platforms: &[Platform], version: FmiVersion) -> BTreeSet<Target> {
+    platforms
+        .iter()
+        .flat_map(|p| p.slots(version))
+        .flat_map(|slot| slot.targets.iter().copied())
+        .filter(|&t| t != Target::X86_64Linux)
+        .collect()
 }
 
 impl fmt::Display for Platform {

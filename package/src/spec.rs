@@ -9,9 +9,9 @@ use anyhow::{Context, Result, bail};
 use legsim_model::Release;
 
 use crate::binaries::{BinaryDirs, Build, build_binaries};
-use crate::cross::{CrossToolchain, compiler_version};
+use crate::cross::{CrossToolchain, compiler_version, cross_target_dir, release_dir};
 use crate::fmu::{Binary, FmiVersion, FmuContents, write_fmu};
-use crate::platform::{Platform, Slot, Target};
+use crate::platform::{Platform, Slot, Target, cross_targets};
 
 /// One FMU to package: its model's generators and the cargo package of its binary.
 #[derive(Debug, Clone, Copy)]
@@ -74,7 +74,7 @@ impl Libraries {
     fn library(&self, spec: &FmuSpec, target: Target) -> PathBuf {
         let dir = match target {
             Target::X86_64Linux => self.host.clone(),
-            _ => self.cross.join(target.triple()).join("release"),
+            _ => release_dir(&self.cross, target),
         };
         dir.join(target.library_file(spec.library))
     }
@@ -133,7 +133,7 @@ pub fn package_fmus(
     let cross_targets = cross_targets(platforms, version);
     let libraries = Libraries {
         host: dirs.lib_dir.clone(),
-        cross: dirs.target_dir.join("cross"),
+        cross: cross_target_dir(&dirs.target_dir),
         cross_tools: CrossToolchain::from_env(),
     };
     if platforms.contains(&Platform::Linux64) {
@@ -166,16 +166,6 @@ pub fn package_fmus(
             with_build_hint(written, &features)?;
             Ok(fmu)
         })
-        .collect()
-}
-
-/// The targets of `platforms` that the cross toolchain builds (all but x86-64 Linux).
-fn cross_targets(platforms: &[Platform], version: FmiVersion) -> BTreeSet<Target> {
-    platforms
-        .iter()
-        .flat_map(|p| p.slots(version))
-        .flat_map(|slot| slot.targets.iter().copied())
-        .filter(|&t| t != Target::X86_64Linux)
         .collect()
 }
 

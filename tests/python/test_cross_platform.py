@@ -128,7 +128,9 @@ def _loop_args(unpacked, folder, ext, out):
 
 
 def _columns(path):
-    rows = list(csv.reader(open(path, newline="")))
+    """A CSV's columns by name (the driver's, or `legsim run`'s without its `#` lines)."""
+    lines = [l for l in path.read_text().splitlines() if not l.startswith("#")]
+    rows = list(csv.reader(lines))
     return {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}
 
 
@@ -243,12 +245,6 @@ def _qemu(exe, *args, **kwargs):
                           capture_output=True, text=True, timeout=900, **kwargs)
 
 
-def _result_columns(path):
-    lines = [l for l in path.read_text().splitlines() if not l.startswith("#")]
-    rows = list(csv.reader(lines))
-    return {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}
-
-
 def _fmi3_treadmill():
     fmi3 = os.environ.get("LEGSIM_FMI3_FMU_DIR")
     path = pathlib.Path(fmi3) / "treadmill.ssp" if fmi3 else None
@@ -275,7 +271,7 @@ def test_aarch64_legsim_runs_the_treadmill_as_x86_64_does(legsim, treadmill_ssp,
                     str(native)], check=True, capture_output=True)
     run = _qemu(aarch64_legsim, "run", treadmill_ssp, "--stop-time", "3", "--out", arm)
     assert run.returncode == 0, run.stderr[-2000:]
-    a, b = _result_columns(native), _result_columns(arm)
+    a, b = _columns(native), _columns(arm)
     assert len(a["time"]) > 2000
     diff, column = _worst_relative_difference(a, b)
     assert diff <= RANGE_TOLERANCE, f"{column} differs by {diff:.2e} of its range"

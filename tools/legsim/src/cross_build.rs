@@ -5,7 +5,9 @@
 
 use anyhow::{Result, bail};
 use legsim_package::binaries::BinaryDirs;
-use legsim_package::{Build, CargoCommand, CrossToolchain, Platform, Target};
+use legsim_package::cross::{cross_target_dir, release_dir};
+use legsim_package::platform::cross_targets;
+use legsim_package::{Build, CargoCommand, CrossToolchain, FmiVersion, Platform};
 
 use crate::package::{Platforms, parse_platforms};
 
@@ -35,21 +37,11 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         CargoCommand::Build
     };
-    let cross_dir = BinaryDirs::of(Build::HostPrebuilt)?
-        .target_dir
-        .join("cross");
+    let cross_dir = cross_target_dir(&BinaryDirs::of(Build::HostPrebuilt)?.target_dir);
     let packages: Vec<&str> = args.packages.iter().map(String::as_str).collect();
     let tools = CrossToolchain::from_env();
-    let mut targets: Vec<Target> = args
-        .platforms
-        .0
-        .iter()
-        .flat_map(|p| p.slots(legsim_package::FmiVersion::Fmi3))
-        .flat_map(|slot| slot.targets.iter().copied())
-        .collect();
-    targets.sort();
-    targets.dedup();
-    for target in targets {
+    // Both FMI versions' slots name the same targets; the version only names their folders.
+    for target in cross_targets(&args.platforms.0, FmiVersion::Fmi3) {
         tools.cargo(
             target,
             command,
@@ -59,10 +51,7 @@ pub fn run(args: Args) -> Result<()> {
             &args.cargo_args,
         )?;
         if command == CargoCommand::Build {
-            println!(
-                "{}",
-                cross_dir.join(target.triple()).join("release").display()
-            );
+            println!("{}", release_dir(&cross_dir, target).display());
         }
     }
     Ok(())
