@@ -23,7 +23,7 @@ use prosthesis_plant::dynamics::ChainGeometry;
 use prosthesis_plant::pose::{BodyPose, Configuration, Pose, Posture};
 
 use super::plot::{colour, font_path, register_font_file};
-use super::{BODY_HEIGHT, BODY_MASS, results_path};
+use super::results_path;
 
 /// The family plot.rs registers the demo's font under.
 const FONT: &str = "sans-serif";
@@ -183,15 +183,10 @@ fn is_missing_column(e: &anyhow::Error) -> bool {
     e.chain().any(|cause| cause.is::<MissingColumn>())
 }
 
-/// The demo's plant: its protocol's subject, then every user `--param plant.NAME=VALUE` that
-/// is a plant parameter ([`crate::plant_params`]).
+/// The demo's plant: its protocol's body and subject, then every user `--param
+/// plant.NAME=VALUE` that is a plant parameter ([`crate::simulate::plant_config`]).
 pub fn configured_plant(params: &[String]) -> Result<Plant> {
-    let mut all = vec![
-        format!("plant.body_mass={BODY_MASS}"),
-        format!("plant.body_height={BODY_HEIGHT}"),
-    ];
-    all.extend(params.iter().cloned());
-    crate::plant_params::configured_plant("plant", &all)
+    crate::plant_params::configured_plant("plant", &crate::simulate::plant_config(params))
 }
 
 /// What a stride's figure is posed with: the plant's prosthetic chain, or the neuromuscular
@@ -958,7 +953,8 @@ mod tests {
         for set in &sets {
             synthetic_csv(&results_path(dir.path(), set), 3, None);
         }
-        write_stride_figures(dir.path(), &sets, &[]).unwrap();
+        // The prescribed limb's figures (the demo's default subject is drawn whole, below).
+        write_stride_figures(dir.path(), &sets, &["plant.subject=0".to_owned()]).unwrap();
         for set in &sets {
             let gif = dir.path().join(format!("stride_{set}.gif"));
             let bytes = std::fs::read(&gif).unwrap();

@@ -484,11 +484,7 @@ fn export_opensim<'a>(
     options: &DemoOptions,
     sets: impl Iterator<Item = &'a String>,
 ) -> Result<Option<PathBuf>> {
-    let mut params = vec![
-        format!("plant.body_mass={BODY_MASS}"),
-        format!("plant.body_height={BODY_HEIGHT}"),
-    ];
-    params.extend(options.params.iter().cloned());
+    let params = simulate::plant_config(&options.params);
     let dir = options.out.join("opensim");
     let sets: Vec<&String> = sets.collect();
     for set in &sets {

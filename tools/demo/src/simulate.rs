@@ -154,6 +154,20 @@ pub fn subject_params(user: &[String]) -> Vec<String> {
     }
 }
 
+/// The plant's configuration of the demo's runs whose user overrides are `user`, as the
+/// post-processing rebuilds it (the stride figures, the OpenSim export): the protocol's body,
+/// the subject's parameters ([`subject_params`], which follow the demo's default subject), the
+/// user's. A run's own overrides (a set's, the adapted gains) do not change the body's build.
+pub fn plant_config(user: &[String]) -> Vec<String> {
+    let mut params = vec![
+        format!("plant.body_mass={}", crate::BODY_MASS),
+        format!("plant.body_height={}", crate::BODY_HEIGHT),
+    ];
+    params.extend(subject_params(user));
+    params.extend(user.iter().cloned());
+    params
+}
+
 /// The `.ssv` parameter set of a tuned set in the treadmill system.
 pub fn parameter_set_name(set: &str) -> String {
     format!("{set}_tuned")
