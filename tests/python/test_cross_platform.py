@@ -6,15 +6,16 @@ checked against the linux64 result of the same run (issue 31).
   on the win64 DLLs. The controller replaying the linux64 run's plant outputs is bit for bit the
   linux64 controller; the closed loop's signals agree to 1e-12 of each signal's range (the
   plant's maths library differs); misuse and a panic return their statuses and the process lives.
-- ARM64 Linux: the aarch64 `legsim` (target/cross, built by tests/run) on the aarch64 binaries
+- ARM64 Linux: the aarch64 `legsim` (target/cross, built by tests/platforms) on the aarch64 binaries
   under qemu-user: `legsim run treadmill.ssp` equals the x86-64 run to the same tolerance, and
   `legsim device --sil` completes with no fault.
 - macOS, which cannot run here: static checks of the universal darwin64 dylib and of FMI 3.0's
   two per-architecture folders: the exports, the minimum OS, the linked libraries, the slices and
   the ad-hoc code signature (every page hash recomputed).
 
-Each test skips, saying why, where its tools or the cross-built binaries are absent; tests/run
-installs and builds all of them.
+Each test skips, saying why, where its tools or the cross-built binaries are absent: tests/run
+builds the Windows binaries (its smoke), tests/platforms builds every platform's and sets
+LEGSIM_CROSS_SUITE=1, under which an absent binary or tool fails the test instead.
 """
 
 import csv
@@ -47,18 +48,24 @@ LOOP = [
 RANGE_TOLERANCE = 1e-12
 
 
+def _absent(reason):
+    """Skips (tests/run) or, in the cross-platform suite (tests/platforms), fails."""
+    if os.environ.get("LEGSIM_CROSS_SUITE") == "1":
+        pytest.fail(f"{reason}: the cross-platform suite needs it")
+    pytest.skip(f"{reason} (tests/platforms builds every platform)")
+
+
 def _need(*tools):
     missing = [t for t in tools if shutil.which(t) is None]
     if missing:
-        pytest.skip(f"{', '.join(missing)} not installed (tests/run installs them)")
+        _absent(f"{', '.join(missing)} not installed")
 
 
 def _unpacked(fmu, folder, tmp_path_factory):
     with zipfile.ZipFile(fmu) as z:
         names = z.namelist()
         if not any(n.startswith(f"binaries/{folder}/") for n in names):
-            pytest.skip(f"{fmu.name} has no binaries/{folder} (package with "
-                        "`legsim fmu --platforms all`)")
+            _absent(f"{fmu.name} has no binaries/{folder}")
         out = tmp_path_factory.mktemp(fmu.stem)
         z.extractall(out)
     return out
@@ -210,7 +217,7 @@ def test_a_panicking_windows_fmu_returns_an_error_and_the_process_lives(drivers,
     dll = CROSS / "x86_64-pc-windows-gnu" / "release" / "legsim_test_fmu_faulty.dll"
     described = ROOT / "target" / "test-fmus" / "Faulty.fmu"
     if not dll.is_file() or not described.is_file():
-        pytest.skip(f"{dll} or {described} not built (tests/run builds both)")
+        _absent(f"{dll} or {described} not built")
     root = tmp_path_factory.mktemp("faulty")
     zipfile.ZipFile(described).extractall(root)
     guid, refs = _description(root)
@@ -236,7 +243,7 @@ def aarch64_legsim():
     _need("qemu-aarch64")
     exe = CROSS / "aarch64-unknown-linux-gnu" / "release" / "legsim"
     if not exe.is_file():
-        pytest.skip(f"{exe} not built (tests/run cross-builds legsim for aarch64-linux)")
+        _absent(f"{exe} not built")
     return exe
 
 
@@ -249,7 +256,7 @@ def _fmi3_treadmill():
     fmi3 = os.environ.get("LEGSIM_FMI3_FMU_DIR")
     path = pathlib.Path(fmi3) / "treadmill.ssp" if fmi3 else None
     if path is None or not path.is_file():
-        pytest.skip("no FMI 3.0 treadmill.ssp (tests/run packages it into LEGSIM_FMI3_FMU_DIR)")
+        _absent("no FMI 3.0 treadmill.ssp in LEGSIM_FMI3_FMU_DIR")
     return path
 
 
@@ -264,8 +271,7 @@ def test_aarch64_legsim_runs_the_treadmill_as_x86_64_does(legsim, treadmill_ssp,
         for name in fmus:
             with ssp.open(name) as inner, zipfile.ZipFile(inner) as fmu:
                 if not any(n.startswith("binaries/aarch64-linux/") for n in fmu.namelist()):
-                    pytest.skip(f"{name} in {treadmill_ssp} has no aarch64-linux binary "
-                                "(`legsim fmu --platforms all`)")
+                    _absent(f"{name} in {treadmill_ssp} has no aarch64-linux binary")
     native, arm = tmp_path / "x86_64.csv", tmp_path / "aarch64.csv"
     subprocess.run([str(legsim), "run", str(treadmill_ssp), "--stop-time", "3", "--out",
                     str(native)], check=True, capture_output=True)
@@ -353,7 +359,7 @@ def _llvm(tool):
     for name in (f"llvm-{tool}-22", f"llvm-{tool}"):
         if shutil.which(name):
             return name
-    pytest.skip(f"llvm-{tool} not installed (Debian package llvm-22)")
+    _absent(f"llvm-{tool} not installed (Debian package llvm-22)")
 
 
 def _mac_binaries(fmu_dir, fmi3_fmu_dir, tmp_path_factory):
@@ -381,7 +387,7 @@ def mac_binaries(fmu_dir, tmp_path_factory):
     fmi3_dir = pathlib.Path(fmi3) if fmi3 and pathlib.Path(fmi3).is_dir() else None
     found = _mac_binaries(fmu_dir, fmi3_dir, tmp_path_factory)
     if not found:
-        pytest.skip("no darwin binaries packaged (`legsim fmu --platforms all`)")
+        _absent("no darwin binaries packaged")
     return found
 
 

@@ -92,7 +92,7 @@ def test_info_reports_what_the_fmu_declares(legsim, fmu_dir, model):
     assert info["guid"] == md.guid
     assert info["version"] == md.version and info["license"] == md.license
     assert "linux64" in info["platforms"]
-    assert info["platforms"] == carried_platforms(fmu)  # tests/run packs all four
+    assert info["platforms"] == carried_platforms(fmu)  # as packaged (tests/platforms: all four)
     assert dict(info["co_simulation"])["modelIdentifier"] == model
     assert info["model_exchange"] is None
     by_name = {v["name"]: v for v in info["variables"]}

@@ -6,6 +6,7 @@ no GLIBC symbol version above 2.17 and link nothing but the C runtime libraries.
 libgcc_s, ...); `readelf -d` the NEEDED libraries.
 """
 
+import os
 import re
 import shutil
 import subprocess
@@ -88,11 +89,14 @@ def _platforms(fmu):
 
 
 def test_the_archives_carry_each_platform_in_its_folder(fmu_dir):
-    """linux64 always; the others as `--platforms` packaged them (tests/run: all), each named
-    `<modelIdentifier>.<ext>` in FMI 2.0's folder (FMI 3.0's for ARM Linux)."""
+    """linux64 always; the others as `--platforms` packaged them (tests/run: win64 too;
+    tests/platforms, LEGSIM_CROSS_SUITE=1: all four), each named `<modelIdentifier>.<ext>` in
+    FMI 2.0's folder (FMI 3.0's for ARM Linux)."""
     for model in MODELS:
         platforms = _platforms(fmu_dir / f"{model}.fmu")
         assert "linux64" in platforms, (model, platforms)
+        if os.environ.get("LEGSIM_CROSS_SUITE") == "1":
+            assert set(platforms) == set(PLATFORM_FILES), (model, sorted(platforms))
         for folder, name in platforms.items():
             assert folder in PLATFORM_FILES, (model, folder)
             assert name == f"binaries/{folder}/{model}.{PLATFORM_FILES[folder]}", name

@@ -48,8 +48,8 @@ SKIPPED = {
     "cargo test -p legsim-fmi3 --features export": "tests/run runs it (in release) before "
                                                    "the Python tests",
     "legsim cross-build --platforms aarch64-linux -p legsim": "a cross build of minutes into the "
-                                                              "checkout's target/cross; tests/run "
-                                                              "runs it before the Python tests",
+                                                              "checkout's target/cross; tests/platforms "
+                                                              "runs it before its Python tests",
     "OMSimulator treadmill.ssp --mode=cs --stopTime=4 --stepSize=0.001 "
     "--resultFile=treadmill.csv": "needs OMSimulator, which is not on a user's PATH; "
                                   "tests/python/test_omsimulator.py runs this command on the "

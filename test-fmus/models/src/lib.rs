@@ -13,10 +13,13 @@
 //! [`harness`] builds their cdylibs and packs them as `.fmu` files for tests.
 #![forbid(unsafe_code)]
 
+#[cfg(feature = "harness")]
 pub mod harness;
+#[cfg(feature = "partner")]
 mod partner;
 mod strings;
 
+#[cfg(feature = "partner")]
 pub use partner::PartnerController;
 pub use strings::{MAX_PREFIX, Strings};
 
