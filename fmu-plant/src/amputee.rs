@@ -29,6 +29,53 @@ use serde::{Deserialize, Serialize};
 use crate::gait_reference::GaitScaling;
 use crate::system::{AnkleTorques, EnergyLedger, Physics, Snapshot, book_ankle_energy};
 
+/// The body's substep (s) every committed gains file was found with (their provenance's
+/// `settings.walk.substep`): a run at another substep is not the walk its gains were scored on.
+pub const GAINS_SUBSTEP: f64 = 2.5e-4;
+
+/// The stride (s) of each paper set worn by the subject adapted to it: `legsim demo`'s
+/// synchronised stride of `<set>_adapted` (its warm-up: 6 strides at 1.58 s, the mean of the
+/// strides after the first 2; `summary.json`, `walks.<set>_adapted.stride_period_s`), measured
+/// on the committed gains and kept here so that treadmill.ssp runs that walk in every master
+/// (tests/python/test_master_crosscheck.py checks them against the demo's).
+pub const ADAPTED_STRIDES: [(&str, f64); 4] = [
+    ("A", 1.7256666666666665),
+    ("B", 1.5946666666666667),
+    ("C", 1.5983333333333334),
+    ("D", 1.5502500000000001),
+];
+
+/// [`ADAPTED_STRIDES`] of `set`.
+pub fn adapted_stride(set: &str) -> Option<f64> {
+    ADAPTED_STRIDES
+        .iter()
+        .find(|(name, _)| *name == set)
+        .map(|(_, stride)| *stride)
+}
+
+/// The plant's parameter values of the subject adapted to the paper's set `set` (A-D) as
+/// treadmill.ssp binds them (`resources/subject/<set>_tuned.ssv`): `subject = 2`, the adapted
+/// gains (`neuromuscular_subject::gains::adapted_to`), the substep they were found with
+/// ([`GAINS_SUBSTEP`], `max_substep`), the seeded stride-to-stride variability the demo's
+/// protocol walks with, and the subject's stride ([`ADAPTED_STRIDES`]). `None` for a set without
+/// committed adapted gains.
+pub fn adapted_subject_values(set: &str) -> Option<Vec<(String, f64)>> {
+    let gains = neuromuscular_subject::gains::adapted_to(set)?;
+    let mut values = vec![
+        ("stride_period".to_owned(), adapted_stride(set)?),
+        ("subject".to_owned(), 2.0),
+        ("max_substep".to_owned(), GAINS_SUBSTEP),
+        ("variability".to_owned(), 1.0),
+    ];
+    values.extend(
+        Gains::PARAMETER_NAMES
+            .iter()
+            .zip(gains.values())
+            .map(|(name, value)| ((*name).to_owned(), value)),
+    );
+    Some(values)
+}
+
 /// Vertical force of the prosthetic foot at which a heel strike is counted (N).
 pub const STRIKE_THRESHOLD: f64 = 20.0;
 /// The prosthetic leg's phase at the start: late swing (the start posture has its hip flexed 30

@@ -15,6 +15,17 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = ROOT / "data"
 
+# `--param` overrides that run treadmill.ssp with the prescribed residual limb at the FMUs'
+# own defaults (the default system before issue 28): treadmill.ssp binds the neuromuscular
+# subject (as legsim_test_models::harness::PRESCRIBED_LIMB).
+PRESCRIBED_LIMB = ["plant.subject=0", "plant.max_substep=0.0002", "plant.variability=0",
+                   "stride_period=1.3"]
+
+
+def prescribed_limb_args() -> list:
+    """PRESCRIBED_LIMB as `--param` arguments."""
+    return [a for p in PRESCRIBED_LIMB for a in ("--param", p)]
+
 
 def legsim_path() -> pathlib.Path:
     return pathlib.Path(os.environ.get("LEGSIM", ROOT / "target" / "release" / "legsim"))

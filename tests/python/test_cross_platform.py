@@ -285,6 +285,10 @@ def test_aarch64_legsim_runs_the_treadmill_as_x86_64_does(legsim, treadmill_ssp,
 
 def test_aarch64_device_runtime_completes_without_a_fault(controller_fmu, plant_fmu,
                                                           aarch64_legsim, tmp_path):
+    for fmu in (controller_fmu, plant_fmu):
+        with zipfile.ZipFile(fmu) as z:
+            if not any(n.startswith("binaries/aarch64-linux/") for n in z.namelist()):
+                _absent(f"{fmu.name} has no aarch64-linux binary")
     report = tmp_path / "report.json"
     run = _qemu(aarch64_legsim, "device", "--controller", controller_fmu, "--sil", plant_fmu,
                 "--as-fast-as-possible", "--duration", "3", "--report", report)

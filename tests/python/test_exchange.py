@@ -169,10 +169,14 @@ def test_info_reports_the_system_and_its_parameter_sets(legsim, treadmill_ssp):
     assert ("gait", "system") in sets
     controller_sets = [n for n, on in sets if on == "controller"]
     assert len(controller_sets) == 8 and controller_sets[0] == "B_tuned"
-    # SSP 1.0: the SSD binds B_tuned only; the seven others are alternatives beside it.
+    # SSP 1.0: the SSD binds B_tuned only; the seven others are alternatives beside it. The
+    # plant: the subject adapted to B, those adapted to A, C and D beside it.
     defaults = [(p["name"], p["bound_on"]) for p in info["parameter_sets"] if p["default"]]
-    assert defaults == [("gait", "system"), ("B_tuned", "controller")], defaults
-    assert info["default_experiment"]["stop_time"] == 26.0
+    assert defaults == [("gait", "system"), ("B_tuned", "controller"), ("B_tuned", "plant")], \
+        defaults
+    plant_sets = [n for n, on in sets if on == "plant"]
+    assert plant_sets == ["B_tuned", "A_tuned", "C_tuned", "D_tuned"], plant_sets
+    assert info["default_experiment"]["stop_time"] == 32.0  # 20 strides of the subject adapted to B (1.595 s) and the closing heel strike
     text = run(legsim, "info", treadmill_ssp).stdout
     for needle in ["Parameter Sets", "A_tuned", "plant.ankle_angle -> controller.ankle_angle",
                    "resources/ImpedanceController.fmu"]:
@@ -287,7 +291,7 @@ def test_ssv_files_validate_against_the_ssp_1_0_schema(treadmill_ssp):
     xsd = schema(SSV_XSD)
     with zipfile.ZipFile(treadmill_ssp) as z:
         names = [n for n in z.namelist() if n.endswith(".ssv")]
-        assert len(names) == 9, names  # eight paper sets and gait.ssv
+        assert len(names) == 13, names  # eight paper sets, gait.ssv, four adapted subjects
         for name in names:
             assert_valid(xsd, etree.fromstring(z.read(name)), name)
 

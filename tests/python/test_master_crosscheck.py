@@ -410,14 +410,24 @@ def test_libcosim_agrees_with_legsim_jacobi(legsim, treadmill_ssp, tmp_path):
     are transferred. Its sample i is legsim's Jacobi row i + 1, the plant's input torque
     included (its observer shows the input torque as set, legsim's row i). libcosim's time is integer nanoseconds (t = n * 1e6 ns / 1e9), legsim's is
     n * 0.001: the two agree to 1e-9 up to the first point where that last bit puts the phase on
-    the other side of a section or stance end (t = 0.819 s: 819 * 0.001 / 1.3 = 0.63 exactly,
-    0.819 / 1.3 = 0.6299999999999999)."""
+    the other side of a section or stance end (with the paper's 1.3 s stride: t = 0.819 s,
+    819 * 0.001 / 1.3 = 0.63 exactly, 0.819 / 1.3 = 0.6299999999999999). libcosim applies a
+    component's first binding only, not the system's: the stride period, which the shipped
+    system's tuned sets carry in both components' files, reaches both FMUs all the same."""
     n, got, ref = libcosim_and_legsim(legsim, treadmill_ssp, tmp_path)
-    assert np.all(got["controller.stride_period"] == 1.3) and np.all(got["plant.stride_period"] == 1.3)
     p = controller_parameters(treadmill_ssp)
+    stride = p["stride_period"]
+    assert np.all(got["controller.stride_period"] == stride), stride
+    assert np.all(got["plant.stride_period"] == stride), stride
+    assert np.all(ref["plant.stride_period"] == stride), stride
     ns = np.arange(n + 1)
+    # The first section or stance end where the last bit of t decides the branch, or the
+    # prosthetic foot's first contact (heel force through 20 N), which amplifies an ulp of the
+    # torque (test_libcosim_agrees_with_legsim_over_the_whole_run), whichever comes first.
     split = boundary_split(p, ns * STEP, ns * 1_000_000 / 1e9)
-    assert 0 < split < first_heel_strike(ref)
+    contact = int(np.argmax(ref["plant.heel_force"] > 20.0))
+    split = min(split, contact)
+    assert split > 100, split
     # Samples 0 .. split-1 are the rows 1 .. split: their steps used torques decided before the
     # split point's communication time.
     for c in LIBCOSIM_COLUMNS:
@@ -431,14 +441,21 @@ def test_libcosim_agrees_with_legsim_jacobi(legsim, treadmill_ssp, tmp_path):
         assert diff <= 1e-9, (c, diff)
 
 
+# The growth of an ulp over the run, relative to each signal's range, as test_omsimulator.py's
+# TOLERANCE bounds it. Measured here on the default system: 1.7e-6 (the heel force, 1.5e-3 N
+# of 869 N, at a contact), 1.3e-7 the ankle angle; a margin of 6.
+WHOLE_RUN_TOLERANCE = 1e-5
+
+
 # The controller snaps a phase within 1e-9 of a section end onto it, so libcosim's
 # integer-nanosecond time and legsim's n*h choose the same branch where s lands on an end.
 def test_libcosim_agrees_with_legsim_over_the_whole_run(legsim, treadmill_ssp, tmp_path):
-    """Over 4 s (three heel strikes) every physical signal agrees to 1e-9 of its own range
-    (max |signal|, at least 1). The two masters' communication times differ in the last bit
-    (integer nanoseconds vs n * h), so the controller's time-based phase differs by an ulp; the
-    stiff foot contact amplifies that over the run (heel force: ~2e-9 N of ~1e3 N after 4 s,
-    1.7e-11 N before the first heel strike), which an absolute 1e-9 N would not allow. The
+    """Over 4 s (two heel strikes) every physical signal agrees to WHOLE_RUN_TOLERANCE of its
+    own range (max |signal|, at least 1). The two masters' communication times differ in the
+    last bit (integer nanoseconds vs n * h), so the controller's time-based phase differs by an
+    ulp; the stiff foot contact and the whole body amplify that over the run (on the
+    neuromuscular subject, the default system: WHOLE_RUN_TOLERANCE's numbers; on the
+    prescribed limb of earlier releases the heel force differed by ~2e-9 N of ~1e3 N). The
     phase differs only at the heel-strike samples: the controller resets s when the new
     heel-force sample is set, which legsim's row shows (s = 0) and libcosim's observer,
     reading the outputs after the step and before the next transfer, does not yet (s near 1)."""
@@ -451,4 +468,40 @@ def test_libcosim_agrees_with_legsim_over_the_whole_run(legsim, treadmill_ssp, t
             assert 2 <= np.sum(strikes) <= 4 and np.all(got[c][strikes] > 0.95)
             diff = diff[~strikes]
         scale = max(1.0, float(np.max(np.abs(ref[c]))))
-        assert np.max(diff) <= 1e-9 * scale, (c, np.max(diff), scale)
+        print(f"libcosim {c}: {np.max(diff) / scale:.3g} of {scale:.4g}")
+        assert np.max(diff) <= WHOLE_RUN_TOLERANCE * scale, (c, np.max(diff), scale)
+
+
+# --- the adapted subjects' strides -------------------------------------------------------------
+
+def set_file_value(ssp, resource, name):
+    return dict(parse_ssv(ssp_text(ssp, resource)))[name]
+
+
+@pytest.mark.parametrize("paper_set", ["A", "B", "C", "D"])
+def test_each_tuned_set_walks_at_its_adapted_subjects_synchronised_stride(legsim, treadmill_ssp,
+                                                                          tmp_path, paper_set):
+    """treadmill.ssp's tuned sets carry the stride of the subject adapted to them
+    (prosthesis_plant::amputee::ADAPTED_STRIDES, measured with the demo): the demo's
+    synchronisation rule (tools/demo/src/subject.rs), reimplemented here on `legsim run` of the
+    same set, gives it back to the bit. The warm-up: 6 strides at the subject's 1.58 s with the
+    demo's protocol (which the set's files hold: subject, gains, substep, variability); its
+    stride: the mean duration of the prosthetic strides (wraps of plant.gait_phase) after the
+    first 2, the record's start not a boundary."""
+    name = f"{paper_set}_tuned"
+    own, strides = 1.58, 6
+    out = tmp_path / "warm_up.csv"
+    subprocess.run([str(legsim), "run", str(treadmill_ssp), "--parameter-set", name,
+                    "--param", f"stride_period={own!r}", "--stop-time", repr((strides + 0.05) * own),
+                    "--step", "0.001", "--record", "plant.gait_phase", "--out", str(out)],
+                   check=True, capture_output=True)
+    _, data = read_result_csv(out)
+    time, phase = data[:, 0], data[:, 1]
+    wraps = [i + 1 for i in range(len(phase) - 1) if phase[i + 1] < phase[i] - 0.5]
+    durations = [time[b] - time[a] for a, b in zip(wraps, wraps[1:])]
+    assert len(durations) > 2, durations
+    used = durations[2:]
+    measured = sum(used) / len(used)
+    controller = set_file_value(treadmill_ssp, f"resources/{name}.ssv", "stride_period")
+    subject = set_file_value(treadmill_ssp, f"resources/subject/{name}.ssv", "stride_period")
+    assert controller == subject == measured, (controller, subject, measured)

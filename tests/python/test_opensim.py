@@ -1,7 +1,8 @@
 """The OpenSim export and import, checked with OpenSim itself (the `opensim` wheel, pinned in
 tests/requirements.txt).
 
-A `legsim run` of the treadmill (set A, 10 strides, the demo's protocol) writes its OpenSim
+A `legsim run` of the treadmill with the prescribed limb (set A, 10 strides, the demo's
+protocol; the whole body of the default system: test_opensim_whole_body.py) writes its OpenSim
 files (`--opensim`); then:
 - the model loads and initialises, with the plant's mass and coordinates;
 - playing the motion through the model puts the contact markers where the plant's own outputs
@@ -21,6 +22,7 @@ import subprocess
 
 import numpy as np
 import pytest
+from conftest import prescribed_limb_args
 
 osim = pytest.importorskip("opensim")
 
@@ -36,7 +38,7 @@ def exported(legsim, treadmill_ssp, tmp_path_factory, read_results):
          "--stop-time", repr(10 * STRIDE), "--step", "0.001",
          "--param", f"controller.stride_period={STRIDE}", "--param", f"plant.stride_period={STRIDE}",
          "--param", "plant.belt_speed=0.7", "--param", "plant.body_mass=68",
-         "--param", "plant.body_height=1.7",
+         "--param", "plant.body_height=1.7", *prescribed_limb_args(),
          "--out", str(csv_path), "--opensim", str(out)],
         check=True, capture_output=True)
     return out, read_results(csv_path)

@@ -110,7 +110,8 @@ def test_documentation_and_generation_tool_state_the_platforms(fmu_dir):
             xml = z.read("modelDescription.xml").decode()
         for folder in _platforms(fmu):
             assert folder in html, (model, folder)
-        missing = sorted(set(PLATFORM_FILES) - set(_platforms(fmu)))
+        # In the platform table's order (linux64, win64, darwin64, aarch64-linux).
+        missing = [p for p in PLATFORM_FILES if p not in _platforms(fmu)]
         if missing:
             assert f"no binaries for {', '.join(missing)}" in html, model
         tool = re.search(r'generationTool="([^"]*)"', xml).group(1)

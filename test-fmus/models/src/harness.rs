@@ -55,6 +55,22 @@ pub fn treadmill_fmus() -> [PathBuf; 2] {
     fmus([TestFmu::Controller, TestFmu::Plant]).clone()
 }
 
+/// `--param` overrides that run treadmill.ssp with the prescribed residual limb at the plant's
+/// and the paper's defaults (the default system before issue 28: the plant's own substep, no
+/// variability, the paper's 1.3 s stride), for tests of the master's and the tools' mechanics,
+/// where every point must walk. treadmill.ssp's own default is the neuromuscular subject.
+pub const PRESCRIBED_LIMB: [&str; 4] = [
+    "plant.subject=0",
+    "plant.max_substep=0.0002",
+    "plant.variability=0",
+    "stride_period=1.3",
+];
+
+/// [`PRESCRIBED_LIMB`] as owned strings, for `RunOptions::params`.
+pub fn prescribed_limb() -> Vec<String> {
+    PRESCRIBED_LIMB.iter().map(|p| p.to_string()).collect()
+}
+
 /// The treadmill system as an `.ssp`: [`packaged_treadmill`]`("LEGSIM_FMU_DIR")` when
 /// `tests/run` packaged it, else `examples/treadmill` with the paper's parameter sets and the
 /// FMUs of [`TestFmu::Controller`] and [`TestFmu::Plant`], packed once per process. Either way
@@ -70,13 +86,26 @@ pub fn treadmill_ssp() -> PathBuf {
         // Never removed: the files stay in use until the process ends.
         let dir = fresh_dir("treadmill");
         let fmus = [TestFmu::Controller.pack(&dir), TestFmu::Plant.pack(&dir)];
-        let sets: Vec<_> = impedance_controller::paper_sets()
+        // As legsim_demo::pack::treadmill_sets (which this crate's users sit under).
+        let mut sets: Vec<_> = impedance_controller::paper_sets()
             .iter()
             .map(|s| {
-                let params = legsim_cosim::parameters_for::<Controller>(&s.values).unwrap();
-                (s.name.clone(), params)
+                let mut values = s.values.clone();
+                let tuned = s.name.strip_suffix("_tuned");
+                if let Some(stride) = tuned.and_then(prosthesis_plant::amputee::adapted_stride) {
+                    values.push(("stride_period".to_owned(), stride));
+                }
+                let params = legsim_cosim::parameters_for::<Controller>(&values).unwrap();
+                legsim_cosim::SetFile::new(s.name.clone(), params)
             })
             .collect();
+        for set in ["A", "B", "C", "D"] {
+            let values = prosthesis_plant::amputee::adapted_subject_values(set).unwrap();
+            let params = legsim_cosim::parameters_for::<prosthesis_plant::Plant>(&values).unwrap();
+            sets.push(
+                legsim_cosim::SetFile::new(format!("{set}_tuned"), params).in_folder("subject"),
+            );
+        }
         let ssp = dir.join("treadmill.ssp");
         legsim_cosim::pack_with_sets(
             &workspace_root().join("examples/treadmill"),

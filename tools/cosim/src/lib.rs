@@ -16,4 +16,4 @@ pub use master::{
     Coupling, Ended, MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, Rollback, RunOptions, RunSummary,
     check_assignments, check_assignments_with, check_options, run, run_to_file, run_to_output,
 };
-pub use ssp::{Package, pack, pack_with_sets, parameters_for, write_ssv};
+pub use ssp::{Package, SetFile, pack, pack_with_sets, parameters_for, write_ssv};

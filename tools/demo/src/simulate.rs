@@ -140,17 +140,26 @@ fn run_options(
     }
 }
 
-/// The subject's parameters of a run whose user overrides are `user`: the neuromuscular
-/// subject at the substep its gains were found with; a user's `plant.subject` (after these)
-/// selects the others at the plant's own (none).
+/// The subject's parameters of a run whose user overrides are `user`, which the run's own (the
+/// adapted gains) and the user's then override. treadmill.ssp binds the subject adapted to the
+/// set (`resources/subject/`), so each is given in full: the neuromuscular subject at first
+/// exposure (its gains found with the ideal ankle) at the substep its gains were found with; a
+/// user's `plant.subject` (after these) selects the others at the plant's own substep.
 pub fn subject_params(user: &[String]) -> Vec<String> {
     if subject::subject_code(user).ok() == Some(subject::NEUROMUSCULAR) {
-        vec![
+        let mut params = vec![
             format!("plant.subject={}", subject::NEUROMUSCULAR),
             format!("plant.max_substep={}", subject::SUBSTEP),
-        ]
+        ];
+        params.extend(subject::gain_params(
+            &neuromuscular_subject::gains::amputee(),
+        ));
+        params
     } else {
-        vec![]
+        vec![format!(
+            "plant.max_substep={}",
+            prosthesis_plant::parameters::Parameters::DEFAULT.max_substep
+        )]
     }
 }
 
@@ -292,13 +301,14 @@ mod tests {
         let nm = run_options("A", 20, 1.6, &[], &["plant.subject=2".to_owned()]);
         assert!(has(&nm, "plant.subject=2") && has(&nm, "plant.max_substep=0.00025"));
         assert!(has(&nm, "controller.stride_period=1.6") && has(&nm, "plant.stride_period=1.6"));
+        // At first exposure: the gains found with the ideal ankle, not treadmill.ssp's adapted.
+        let first = neuromuscular_subject::gains::amputee();
+        assert!(has(
+            &nm,
+            &format!("plant.gain_sol_force={}", first.sol_force)
+        ));
         let prescribed = run_options("A", 20, 1.3, &[], &["plant.subject=0".to_owned()]);
-        assert!(
-            !prescribed
-                .params
-                .iter()
-                .any(|p| p.starts_with("plant.max_substep"))
-        );
+        assert!(has(&prescribed, "plant.max_substep=0.0002"));
         assert!(!has(&prescribed, "plant.subject=2"));
     }
 

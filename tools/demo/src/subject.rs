@@ -44,7 +44,7 @@ pub const OWN_STRIDE: f64 = 1.58;
 pub use legsim_subject::walk::WARM_UP_STRIDES;
 
 /// The body's substep with the neuromuscular subject (s): `legsim subject`'s walks'.
-pub const SUBSTEP: f64 = 2.5e-4;
+pub const SUBSTEP: f64 = prosthesis_plant::amputee::GAINS_SUBSTEP;
 
 /// The subject of the runs: the last `plant.subject=N` of `params`, else [`DEFAULT_SUBJECT`].
 pub fn subject_code(params: &[String]) -> Result<i64> {

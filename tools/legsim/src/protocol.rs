@@ -43,13 +43,17 @@ pub fn apply(
     let p = Protocol::PAPER;
     // The demo's default subject, the neuromuscular amputee, walks only with the gains adapted
     // to each paper set (first exposure falls within 3 s), which a sweep or a tuning over the
-    // controller's parameters has not: they run the plant's prescribed limb unless the user
-    // names a subject, whose parameters then follow the demo's.
+    // controller's parameters has not: they run the prescribed limb (not treadmill.ssp's
+    // subject adapted to set B) unless the user names a subject, whose parameters then follow
+    // the demo's.
     let named_subject = base.params.iter().any(|p| p.starts_with("plant.subject="));
     let mut params = if named_subject {
         legsim_demo::simulate::subject_params(&base.params)
     } else {
-        Vec::new()
+        let prescribed = ["plant.subject=0".to_owned()];
+        let mut params = prescribed.to_vec();
+        params.extend(legsim_demo::simulate::subject_params(&prescribed));
+        params
     };
     let applied = p.params();
     params.extend(applied.iter().map(|a| a.assignment.clone()));
@@ -68,9 +72,9 @@ pub fn apply(
     }
     if !named_subject {
         eprintln!(
-            "  the plant's own subject, the prescribed limb (the demo's neuromuscular subject \
-             walks only with gains adapted to each paper set; plant.subject=2 runs its first \
-             exposure)"
+            "  plant.subject=0 and the plant's own substep: the prescribed limb, not \
+             treadmill.ssp's subject adapted to set B (the neuromuscular subject walks only with \
+             gains adapted to each paper set; plant.subject=2 runs its first exposure)"
         );
     }
     Ok(())

@@ -8,7 +8,7 @@ use legsim_cosim::RunOptions;
 use legsim_sweep::{Axis, Grid, Metric, Shard, Sweep, merge};
 // `$LEGSIM_FMU_DIR/treadmill.ssp` (what `tests/run` packages), else the two FMUs built with the
 // test harness and packed with the paper's parameter sets, once per test binary.
-use legsim_test_models::harness::treadmill_ssp;
+use legsim_test_models::harness::{prescribed_limb, treadmill_ssp};
 
 // ---- grid ----
 
@@ -169,7 +169,8 @@ fn merge_sorts_shards_and_checks_them() {
 
 // ---- real sweeps of the treadmill ----
 
-/// 2.7 s: two complete strides of 1.3 s (and the heel strike that closes the second).
+/// 2.7 s: two complete strides of 1.3 s (and the heel strike that closes the second), on the
+/// prescribed limb (every point walks).
 fn treadmill_sweep(grid: &[&str]) -> Sweep {
     Sweep {
         system: treadmill_ssp(),
@@ -179,6 +180,7 @@ fn treadmill_sweep(grid: &[&str]) -> Sweep {
         base: RunOptions {
             stop_time: Some(2.7),
             step: Some(0.001),
+            params: prescribed_limb(),
             ..RunOptions::default()
         },
         jobs: 2,

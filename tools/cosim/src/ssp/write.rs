@@ -75,28 +75,100 @@ pub fn parameters_for<M: fmi2::Model>(values: &[(String, f64)]) -> Result<Vec<Pa
         .collect()
 }
 
-/// Packs an `.ssp` from `ssd_dir` (its SystemStructure.ssd and resources/), one `.ssv` per
-/// `(set name, parameters)` and the given resource files (the FMUs).
+/// A parameter set to pack: `resources/<folder>/<name>.ssv` (`folder` empty: `resources/`
+/// itself). A folder holds one element's alternatives beside the set its binding names (see
+/// the crate README, "Parameter sets").
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetFile {
+    /// The folder under `resources/`, `/`-separated; empty for `resources/`.
+    pub folder: String,
+    /// The ParameterSet's name, and the file's stem.
+    pub name: String,
+    pub parameters: Vec<Parameter>,
+}
+
+impl SetFile {
+    /// A set in `resources/` itself.
+    pub fn new(name: impl Into<String>, parameters: Vec<Parameter>) -> SetFile {
+        SetFile {
+            folder: String::new(),
+            name: name.into(),
+            parameters,
+        }
+    }
+
+    /// The same set in `resources/<folder>/`.
+    pub fn in_folder(mut self, folder: impl Into<String>) -> SetFile {
+        self.folder = folder.into();
+        self
+    }
+
+    fn resource(&self) -> String {
+        if self.folder.is_empty() {
+            format!("resources/{}.ssv", self.name)
+        } else {
+            format!("resources/{}/{}.ssv", self.folder, self.name)
+        }
+    }
+}
+
+/// Packs an `.ssp` from `ssd_dir` (its SystemStructure.ssd and resources/), the given
+/// parameter sets (they replace same-named files the system ships) and the given resource
+/// files (the FMUs).
 pub fn pack_with_sets(
     ssd_dir: &Path,
-    sets: &[(String, Vec<Parameter>)],
+    sets: &[SetFile],
     fmu_paths: &[PathBuf],
     out: &Path,
 ) -> Result<()> {
     let staging = tempfile::tempdir()?;
     let mut files = Vec::new();
-    for (name, parameters) in sets {
-        files.push(write_ssv(staging.path(), name, parameters)?);
+    for set in sets {
+        let parts = set.folder.split('/');
+        if !set.folder.is_empty() && parts.clone().any(|p| p.is_empty() || p == "." || p == "..") {
+            bail!(
+                "parameter set folder {:?} is not a relative path",
+                set.folder
+            );
+        }
+        let path = write_ssv(
+            &staging.path().join(&set.folder),
+            &set.name,
+            &set.parameters,
+        )?;
+        files.push((set.resource(), path));
     }
-    files.extend(fmu_paths.iter().cloned());
-    pack(ssd_dir, &files, out)
+    files.extend(fmu_resources(fmu_paths)?);
+    pack_files(ssd_dir, files, out)
 }
 
 /// Packs an `.ssp` at `out`: `ssd_dir/SystemStructure.ssd` at the root, every file of
-/// `ssd_dir/resources/` and the given files (FMUs, generated `.ssv`s) under `resources/`.
+/// `ssd_dir/resources/` (its folders included) and the given files (FMUs) under `resources/`.
 /// Fails if a component, binding or parameter mapping of the SSD refers to a resource the
 /// package would lack.
 pub fn pack(ssd_dir: &Path, fmu_paths: &[PathBuf], out: &Path) -> Result<()> {
+    pack_files(ssd_dir, fmu_resources(fmu_paths)?, out)
+}
+
+/// `resources/<file name>` of each file.
+fn fmu_resources(paths: &[PathBuf]) -> Result<Vec<(String, PathBuf)>> {
+    paths
+        .iter()
+        .map(|fmu| {
+            let file_name = fmu
+                .file_name()
+                .with_context(|| format!("{} has no file name", fmu.display()))?;
+            Ok((
+                format!("resources/{}", file_name.to_string_lossy()),
+                fmu.clone(),
+            ))
+        })
+        .collect()
+}
+
+/// The SSD, the system's resources, then `extra` (archive name, file), which replace
+/// same-named resources.
+fn pack_files(ssd_dir: &Path, extra: Vec<(String, PathBuf)>, out: &Path) -> Result<()> {
     let ssd = ssd_dir.join("SystemStructure.ssd");
     let mut entries = vec![(
         "SystemStructure.ssd".to_string(),
@@ -104,27 +176,32 @@ pub fn pack(ssd_dir: &Path, fmu_paths: &[PathBuf], out: &Path) -> Result<()> {
     )];
     let resources = ssd_dir.join("resources");
     if resources.is_dir() {
-        let mut files: Vec<_> = fs::read_dir(&resources)?
-            .collect::<std::io::Result<Vec<_>>>()?
-            .into_iter()
-            .filter(|e| e.path().is_file())
-            .collect();
-        files.sort_by_key(|e| e.file_name());
-        for file in files {
-            let name = format!("resources/{}", file.file_name().to_string_lossy());
-            entries.push((name, EntrySource::File(file.path())));
-        }
+        let mut files = Vec::new();
+        resource_files(&resources, "resources", &mut files)?;
+        files.sort();
+        entries.extend(files.into_iter().map(|(n, p)| (n, EntrySource::File(p))));
     }
-    for fmu in fmu_paths {
-        let file_name = fmu
-            .file_name()
-            .with_context(|| format!("{} has no file name", fmu.display()))?;
-        let name = format!("resources/{}", file_name.to_string_lossy());
+    for (name, path) in extra {
         entries.retain(|(n, _)| *n != name);
-        entries.push((name, EntrySource::File(fmu.clone())));
+        entries.push((name, EntrySource::File(path)));
     }
     check_pack_complete(&ssd, &entries)?;
     archive::write_zip(out, &entries)
+}
+
+/// Every file under `dir` as (`prefix/relative path`, path), folders walked.
+fn resource_files(dir: &Path, prefix: &str, out: &mut Vec<(String, PathBuf)>) -> Result<()> {
+    for entry in fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.display()))? {
+        let entry = entry?;
+        let name = format!("{prefix}/{}", entry.file_name().to_string_lossy());
+        let path = entry.path();
+        if path.is_dir() {
+            resource_files(&path, &name, out)?;
+        } else if path.is_file() {
+            out.push((name, path));
+        }
+    }
+    Ok(())
 }
 
 fn check_pack_complete(ssd: &Path, entries: &[(String, EntrySource)]) -> Result<()> {
