@@ -33,15 +33,30 @@ pub fn amputee() -> Gains {
 }
 
 /// The amputee's gains re-optimised with the paper's controller in the loop, one file per tuned
-/// set (`gains/adapted/<set>.json`): from [`amputee`], same cost, the budget in each file.
-pub const ADAPTED_JSON: [(&str, &str); 4] = [
+/// set (`gains/adapted/<set>.json`: from [`amputee`], same cost, the budget in each file) and
+/// per variant of the demo (`gains/adapted/<variant>.json`: from its set's).
+pub const ADAPTED_JSON: [(&str, &str); 7] = [
     ("A", include_str!("../gains/adapted/A.json")),
     ("B", include_str!("../gains/adapted/B.json")),
     ("C", include_str!("../gains/adapted/C.json")),
     ("D", include_str!("../gains/adapted/D.json")),
+    // The demo's variants (a set with a feature beyond the paper), from that set's adapted gains.
+    (
+        "A_eq_blend",
+        include_str!("../gains/adapted/A_eq_blend.json"),
+    ),
+    (
+        "B_eq_blend",
+        include_str!("../gains/adapted/B_eq_blend.json"),
+    ),
+    (
+        "B_phase_mode",
+        include_str!("../gains/adapted/B_phase_mode.json"),
+    ),
 ];
 
-/// The amputee adapted to the paper's tuned set `set` (`A`..`D`), if there is such a set.
+/// The amputee adapted to the paper's tuned set `set` (`A`..`D`) or to a variant of the demo
+/// (`A_eq_blend`, `B_eq_blend`, `B_phase_mode`), if there is such a file.
 pub fn adapted_to(set: &str) -> Option<Gains> {
     ADAPTED_JSON
         .iter()

@@ -228,9 +228,11 @@ pub struct Analysis {
     pub variants: Summaries,
     /// Per paper set, the subject adapted to it ([`subject`]; keyed by the set).
     pub adapted: Summaries,
+    /// Per variant, the subject adapted to it (keyed by the variant: `A_eq_blend`).
+    pub variants_adapted: Summaries,
     /// The paper's findings at first exposure, then the lines beyond it.
     pub findings: Vec<Finding>,
-    /// The paper's findings with the adapted subject.
+    /// The paper's findings with the adapted subject, then the lines beyond it.
     pub findings_adapted: Vec<Finding>,
     /// How each run walked: strides, its end, its drift on the belt, its synchronisation.
     pub walks: BTreeMap<String, subject::Walk>,
@@ -272,7 +274,16 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
             (set.clone(), summary)
         })
         .collect();
-    let findings_adapted = findings::evaluate(&adapted);
+    let variants_adapted: Summaries = runs
+        .adapted_variant_cycles
+        .iter()
+        .map(|(variant, cycle)| {
+            let mut summary = summary::summarise(variant, cycle);
+            summary.plant_report = runs.reports.get(&subject::adapted_name(variant)).copied();
+            (variant.clone(), summary)
+        })
+        .collect();
+    let mut findings_adapted = findings::evaluate(&adapted);
     let mut findings = findings::evaluate(&summaries);
     if !options.paper_only {
         findings.push(beyond::smooth_transitions(
@@ -282,11 +293,29 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
             &runs.variant_cycles,
         ));
         findings.push(beyond::state_phase(&runs.phase_rms));
+        if !runs.adapted_cycles.is_empty() {
+            findings_adapted.push(beyond::smooth_transitions(
+                &adapted,
+                &variants_adapted,
+                &runs.adapted_cycles,
+                &runs.adapted_variant_cycles,
+            ));
+            // The adapted runs' phase errors under the names the finding reads.
+            let adapted_rms: BTreeMap<String, f64> = ["B", "B_phase_mode"]
+                .iter()
+                .filter_map(|n| {
+                    let rms = runs.phase_rms.get(&subject::adapted_name(n))?;
+                    Some((n.to_string(), *rms))
+                })
+                .collect();
+            findings_adapted.push(beyond::state_phase(&adapted_rms));
+        }
     }
     Ok(Analysis {
         summaries,
         variants,
         adapted,
+        variants_adapted,
         findings,
         findings_adapted,
         walks: runs.walks,
@@ -514,6 +543,8 @@ struct Runs {
     cycles: BTreeMap<String, GaitCycle>,
     variant_cycles: BTreeMap<String, GaitCycle>,
     adapted_cycles: BTreeMap<String, GaitCycle>,
+    /// The adapted variants' by variant name (`A_eq_blend`).
+    adapted_variant_cycles: BTreeMap<String, GaitCycle>,
     walks: BTreeMap<String, subject::Walk>,
     phase_rms: BTreeMap<String, f64>,
     reports: BTreeMap<String, legsim_gait::report::PlantReport>,
@@ -530,6 +561,7 @@ fn analyse_runs(
         cycles: BTreeMap::new(),
         variant_cycles: BTreeMap::new(),
         adapted_cycles: BTreeMap::new(),
+        adapted_variant_cycles: BTreeMap::new(),
         walks: BTreeMap::new(),
         phase_rms: BTreeMap::new(),
         reports: BTreeMap::new(),
@@ -553,7 +585,6 @@ fn analyse_runs(
     };
     for ((run, path), table) in analysed.into_iter().zip(tables) {
         let name = run.name.clone();
-        let paper_set = run.extra.is_empty();
         let table = table?;
         let phase_rms = beyond::phase_rms(&table, options.average_last);
         let walk = subject::Walk::of(&table, records.get(&name), phase_rms)?;
@@ -577,10 +608,13 @@ fn analyse_runs(
         if let Some(rms) = phase_rms {
             runs.phase_rms.insert(name.clone(), rms);
         }
-        match run.exposure {
-            subject::Exposure::Adapted => runs.adapted_cycles.insert(run.set, cycle),
-            _ if paper_set => runs.cycles.insert(name, cycle),
-            _ => runs.variant_cycles.insert(name, cycle),
+        match (run.exposure, run.variant) {
+            (subject::Exposure::Adapted, None) => runs.adapted_cycles.insert(run.set, cycle),
+            (subject::Exposure::Adapted, Some(v)) => {
+                runs.adapted_variant_cycles.insert(v.to_owned(), cycle)
+            }
+            (_, None) => runs.cycles.insert(name, cycle),
+            (_, Some(_)) => runs.variant_cycles.insert(name, cycle),
         };
     }
     Ok(runs)
@@ -594,8 +628,10 @@ struct SummaryFile<'a> {
     variants: &'a Summaries,
     /// Per set, the subject adapted to it, same fields as `sets`.
     adapted: &'a Summaries,
+    /// Per variant, the subject adapted to it, same fields as `sets`.
+    variants_adapted: &'a Summaries,
     findings: &'a [Finding],
-    /// The paper's findings with the adapted subject.
+    /// The paper's findings with the adapted subject, then the lines beyond it.
     findings_adapted: &'a [Finding],
     /// How each run walked and how its phase was synchronised ([`subject::Walk`]).
     walks: &'a BTreeMap<String, subject::Walk>,
@@ -660,6 +696,7 @@ fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analysis) -> Res
         sets: &analysis.summaries,
         variants: &analysis.variants,
         adapted: &analysis.adapted,
+        variants_adapted: &analysis.variants_adapted,
         findings: &analysis.findings,
         findings_adapted: &analysis.findings_adapted,
         walks: &analysis.walks,

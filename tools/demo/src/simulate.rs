@@ -27,10 +27,13 @@ pub struct Run {
     pub exposure: Exposure,
     /// `INSTANCE.NAME=VALUE` beyond the protocol: a variant's parameter, the adapted gains.
     pub extra: Vec<String>,
+    /// The variant ([`crate::beyond::VARIANTS`]) the run is, if it is one.
+    pub variant: Option<&'static str>,
 }
 
 /// The runs of `options`: each set at first exposure, then (with the neuromuscular subject)
-/// each set adapted, then the variants at first exposure (unless `paper_only`).
+/// each set adapted, then (unless `paper_only`) the variants at first exposure and, with the
+/// neuromuscular subject, adapted (the gains re-optimised with the variant in the loop).
 pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
     let neuromuscular = subject::subject_code(&options.params)? == subject::NEUROMUSCULAR;
     let mut runs: Vec<Run> = options
@@ -41,6 +44,7 @@ pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
             set: s.clone(),
             exposure: Exposure::FirstExposure,
             extra: vec![],
+            variant: None,
         })
         .collect();
     if neuromuscular {
@@ -53,6 +57,7 @@ pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
                 set: set.clone(),
                 exposure: Exposure::Adapted,
                 extra,
+                variant: None,
             });
         }
     }
@@ -62,7 +67,24 @@ pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
             set: v.set.to_owned(),
             exposure: Exposure::FirstExposure,
             extra: vec![v.param.to_owned()],
+            variant: Some(v.name),
         }));
+        if neuromuscular {
+            for v in variants_of(&options.sets) {
+                let Some(gains) = subject::adapted_params(v.name) else {
+                    bail!("no adapted gains for the variant {}", v.name);
+                };
+                let mut extra = vec![v.param.to_owned()];
+                extra.extend(gains);
+                runs.push(Run {
+                    name: subject::adapted_name(v.name),
+                    set: v.set.to_owned(),
+                    exposure: Exposure::Adapted,
+                    extra,
+                    variant: Some(v.name),
+                });
+            }
+        }
     }
     Ok(runs)
 }

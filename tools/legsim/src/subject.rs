@@ -68,6 +68,14 @@ pub struct Common {
     /// strides after the first 2).
     #[arg(long, requires = "controller_set")]
     pub synchronise: bool,
+    /// With --controller-set: the controller's `eq_blend` (smooth equilibrium transitions, the
+    /// demo's `_eq_blend` variants: 0.12); 0, the paper's switched equilibria.
+    #[arg(long, requires = "controller_set", default_value_t = 0.0)]
+    pub eq_blend: f64,
+    /// With --controller-set: the controller's `phase_mode` (1: the state-based phase, the
+    /// demo's `_phase_mode` variant); 0, the paper's time-based phase.
+    #[arg(long, requires = "controller_set", default_value_t = 0)]
+    pub phase_mode: i64,
 }
 
 #[derive(clap::Args, Debug)]
@@ -200,6 +208,10 @@ fn settings(c: &Common, seed: u64) -> Settings {
     }
     s.walk.stride_period = c.stride_period;
     s.walk.synchronise = c.synchronise;
+    s.walk.features = legsim_subject::walk::Features {
+        eq_blend: c.eq_blend,
+        phase_mode: c.phase_mode,
+    };
     s.walk.substep = c.substep;
     s
 }

@@ -88,10 +88,34 @@ pub struct WalkOptions {
     /// responsiveness test changes an equilibrium ([`crate::response`]); zero in every search.
     #[serde(default, skip_serializing_if = "all_zero")]
     pub equilibrium_change: [f64; 4],
+    /// With the paper's controller: its features beyond the paper (the demo's variants); off
+    /// in the paper's sets.
+    #[serde(default, skip_serializing_if = "Features::is_off")]
+    pub features: Features,
 }
 
 fn all_zero(v: &[f64; 4]) -> bool {
     v.iter().all(|x| *x == 0.0)
+}
+
+/// The controller's features beyond the paper that the demo's variants switch on
+/// (fmu-controller/README.md): smooth equilibrium transitions and the state-based phase.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Features {
+    /// The controller's `eq_blend` (0: the paper's switched equilibria).
+    #[serde(default)]
+    pub eq_blend: f64,
+    /// The controller's `phase_mode` (0: the paper's time-based phase; 1: state-based).
+    #[serde(default)]
+    pub phase_mode: i64,
+}
+
+impl Features {
+    /// The paper's controller: both off.
+    pub fn is_off(&self) -> bool {
+        *self == Features::default()
+    }
 }
 
 /// The range the plant declares for its parameter `name` (the walks set the plant's body,
@@ -149,6 +173,7 @@ impl WalkOptions {
             stride_period: default_stride_period(),
             synchronise: false,
             equilibrium_change: [0.0; 4],
+            features: Features::default(),
         }
     }
 }
@@ -242,11 +267,12 @@ pub fn ideal_ankle(body_mass: f64, phase: f64, angle: f64, velocity: f64) -> f64
 }
 
 /// The paper's controller with `set` (its `theta_eq[i]` changed by `equilibrium_change[i]`),
-/// initialised, its stride period `stride_period`.
+/// initialised, its stride period `stride_period`, its `features` switched as given.
 fn paper_controller(
     set: PaperSet,
     stride_period: f64,
     equilibrium_change: [f64; 4],
+    features: Features,
 ) -> Option<impedance_controller::Controller> {
     use impedance_controller::Controller;
     use legsim_model::{Model, Status};
@@ -262,6 +288,14 @@ fn paper_controller(
         let value = (v.get)(&c) + change;
         v.write(&mut c, value).ok()?;
     }
+    let eq_blend = info.value_reference("eq_blend")? as usize;
+    info.variables[eq_blend]
+        .write(&mut c, features.eq_blend)
+        .ok()?;
+    let phase_mode = info.value_reference("phase_mode")? as usize;
+    info.variables[phase_mode]
+        .write(&mut c, features.phase_mode as f64)
+        .ok()?;
     c.check_parameters().ok()?;
     c.setup_experiment(0.0, None);
     (c.exit_initialization_mode(&mut Quiet) != Status::Error).then_some(c)
@@ -329,8 +363,12 @@ fn walk_amputee(gains: &Gains, options: &WalkOptions, paper: Option<PaperSet>) -
     ];
     let torque = vr("ankle_torque");
     let mut controller = match paper {
-        Some(set) => match paper_controller(set, options.stride_period, options.equilibrium_change)
-        {
+        Some(set) => match paper_controller(
+            set,
+            options.stride_period,
+            options.equilibrium_change,
+            options.features,
+        ) {
             Some(c) => Some(c),
             None => {
                 t.fell_at = Some(0.0);
