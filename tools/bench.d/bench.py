@@ -351,7 +351,10 @@ def main():
     cvx = cvxpy_qp(cfg)
     master = master_overhead(cfg, trivial)
     closed = closed_loop(cfg, treadmill)
-    demo = demo_memory(cfg)
+    # The prescribed limb, which the < 2 s target was set for; the default, the neuromuscular
+    # subject with its variants at both exposures, beside it.
+    demo = demo_memory(cfg, ("--param", "plant.subject=0"))
+    demo_default = demo_memory(cfg)
     # Issue 28's target for the experiment on the neuromuscular subject: the four sets at first
     # exposure and adapted (the adapted gains read, not recomputed), each after its warm-up.
     demo_subject = demo_memory(cfg, ("--paper-only", "--param", "plant.subject=2"))
@@ -415,10 +418,17 @@ def main():
     t.value("estimator", "cvxpy re-solve / Rust QP", ratio_re, "x")
     t.time("estimator", "all four sets A-D on Winter's stride (outer search + QPs)",
            est["estimator: all four sets"], "< 1 s", 1.0)
-    t.value("memory", f"legsim demo --no-build (4 sets + 3 beyond-paper variants x 20 strides): peak RSS ({demo['how']})",
+    t.value("memory", "legsim demo --no-build --param plant.subject=0 (the prescribed limb: 4 "
+            f"sets + 3 beyond-paper variants x 20 strides): peak RSS ({demo['how']})",
             {k: (v / 2**20 if k in ("median", "min", "max") else v) for k, v in demo["rss"].items()},
             " MiB")
-    t.time("memory", "legsim demo --no-build: wall time", demo["wall"], "< 2 s", 2.0)
+    t.time("memory", "legsim demo --no-build --param plant.subject=0: wall time", demo["wall"],
+           "< 2 s", 2.0)
+    t.value("memory", "legsim demo --no-build (the default, the neuromuscular subject: 4 sets and "
+            "3 variants, first exposure and adapted, warm-ups): peak RSS",
+            {k: (v / 2**20 if k in ("median", "min", "max") else v)
+             for k, v in demo_default["rss"].items()}, " MiB")
+    t.time("memory", "legsim demo --no-build: wall time", demo_default["wall"])
     t.time("memory", "legsim demo --no-build --paper-only --param plant.subject=2 (4 sets, first "
            "exposure and adapted, warm-ups): wall time", demo_subject["wall"], "< 3 s", 3.0)
     for policy, r in device.items():

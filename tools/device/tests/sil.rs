@@ -9,13 +9,26 @@ use legsim_cosim::{Coupling as MasterCoupling, RunOptions};
 use legsim_device::runtime::{Coupling, StopReason};
 use support::*;
 
-/// The closed loop of the contract as an unpacked SSP directory with the two FMUs.
+/// The closed loop of the contract as an unpacked SSP directory with the two FMUs at their
+/// start values.
 fn system_dir(dir: &std::path::Path) -> std::path::PathBuf {
+    system_dir_with(dir, None)
+}
+
+/// [`system_dir`], each component bound to a parameter set (`.ssv` files: controller, plant).
+fn system_dir_with(
+    dir: &std::path::Path,
+    sets: Option<(&std::path::Path, &std::path::Path)>,
+) -> std::path::PathBuf {
     let (c, p) = fmus();
     let root = dir.join("system");
     fs::create_dir_all(root.join("resources")).unwrap();
     fs::copy(c, root.join("resources/ImpedanceController.fmu")).unwrap();
     fs::copy(p, root.join("resources/ProsthesisPlant.fmu")).unwrap();
+    if let Some((controller, plant)) = sets {
+        fs::copy(controller, root.join("resources/controller.ssv")).unwrap();
+        fs::copy(plant, root.join("resources/plant.ssv")).unwrap();
+    }
     let component = |name: &str, fmu: &str, connectors: &[(&str, &str)]| {
         let c: String = connectors
             .iter()
@@ -23,8 +36,15 @@ fn system_dir(dir: &std::path::Path) -> std::path::PathBuf {
                 format!(r#"<ssd:Connector name="{n}" kind="{k}"><ssc:Real/></ssd:Connector>"#)
             })
             .collect();
+        let binding = if sets.is_some() {
+            format!(
+                r#"<ssd:ParameterBindings><ssd:ParameterBinding source="resources/{name}.ssv"/></ssd:ParameterBindings>"#
+            )
+        } else {
+            String::new()
+        };
         format!(
-            r#"<ssd:Component name="{name}" source="resources/{fmu}" type="application/x-fmu-sharedlibrary"><ssd:Connectors>{c}</ssd:Connectors></ssd:Component>"#
+            r#"<ssd:Component name="{name}" source="resources/{fmu}" type="application/x-fmu-sharedlibrary"><ssd:Connectors>{c}</ssd:Connectors>{binding}</ssd:Component>"#
         )
     };
     let signals = [
@@ -56,7 +76,11 @@ fn system_dir(dir: &std::path::Path) -> std::path::PathBuf {
 }
 
 fn master_csv(dir: &std::path::Path, stop: f64, coupling: MasterCoupling) -> String {
-    let package = legsim_cosim::Package::open(&system_dir(dir)).unwrap();
+    master_csv_of(&system_dir(dir), stop, coupling)
+}
+
+fn master_csv_of(system: &std::path::Path, stop: f64, coupling: MasterCoupling) -> String {
+    let package = legsim_cosim::Package::open(system).unwrap();
     let options = RunOptions {
         stop_time: Some(stop),
         step: Some(0.001),
@@ -69,8 +93,16 @@ fn master_csv(dir: &std::path::Path, stop: f64, coupling: MasterCoupling) -> Str
 }
 
 fn device_csv(dir: &std::path::Path, stop: f64, coupling: Coupling) -> std::path::PathBuf {
+    device_csv_with(dir, stop, coupling, sil_args())
+}
+
+fn device_csv_with(
+    dir: &std::path::Path,
+    stop: f64,
+    coupling: Coupling,
+    mut args: legsim_device::DeviceArgs,
+) -> std::path::PathBuf {
     let log = dir.join(format!("device_{coupling:?}.csv"));
-    let mut args = sil_args();
     args.as_fast_as_possible = true;
     args.duration = Some(stop);
     args.rate = Some(1000.0);
@@ -132,6 +164,46 @@ fn sil_as_fast_as_possible_equals_the_gauss_seidel_co_simulation() {
         .filter(|w| w[1][phase] < w[0][phase])
         .count();
     assert!(resets >= 2, "{resets} heel strikes");
+}
+
+/// treadmill.ssp's default subject, the neuromuscular amputee adapted to set B, through the
+/// device's `--parameters` and `--plant-parameters` (the package's own `.ssv` files): the SIL
+/// loop as fast as possible is the master's Gauss-Seidel co-simulation of the same system
+/// (the same FMU calls in the same order, so the whole body's sensitivity has nothing to grow).
+#[test]
+fn sil_on_the_neuromuscular_subject_equals_the_co_simulation() {
+    let dir = tempfile::tempdir().unwrap();
+    let ssp = legsim_test_models::harness::treadmill_ssp();
+    let unpacked =
+        legsim_cosim::archive::unpack(&ssp, legsim_cosim::archive::Limits::default()).unwrap();
+    let controller = unpacked.path().join("resources/B_tuned.ssv");
+    let plant = unpacked.path().join("resources/subject/B_tuned.ssv");
+    let system = system_dir_with(dir.path(), Some((&controller, &plant)));
+    let master = read_csv_text(&master_csv_of(&system, 4.0, MasterCoupling::GaussSeidel));
+    let mut args = sil_args();
+    args.parameters = Some(controller);
+    args.plant_parameters = Some(plant);
+    let device = read_csv(&device_csv_with(
+        dir.path(),
+        4.0,
+        Coupling::GaussSeidel,
+        args,
+    ));
+    let worst = max_difference(
+        &master,
+        &device,
+        &[
+            ("plant.ankle_angle", "ankle_angle"),
+            ("plant.ankle_velocity", "ankle_velocity"),
+            ("plant.heel_force", "heel_force"),
+            ("controller.ankle_torque", "controller.ankle_torque"),
+            ("controller.phase", "controller.phase"),
+        ],
+    );
+    assert_eq!(worst, 0.0, "largest difference {worst}");
+    // The whole body walked (the trunk pitches only with subject = 2).
+    let pitch = column(&master.0, "plant.trunk_pitch");
+    assert!(master.1.iter().any(|r| r[pitch].abs() > 1e-3));
 }
 
 #[test]
