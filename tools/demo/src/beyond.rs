@@ -66,20 +66,29 @@ pub fn variants_of(sets: &[String]) -> impl Iterator<Item = &'static Variant> + 
     VARIANTS.iter().filter(|v| sets.iter().any(|s| s == v.set))
 }
 
-/// RMS of `controller.phase - plant.gait_phase` (wrapped to ±1/2) over the last
-/// `average_last` complete strides; `None` without the columns or a complete stride.
+/// RMS of the controller's phase minus the gait's (wrapped to ±1/2) over the last
+/// `average_last` complete strides; `None` without the columns or a complete stride. The
+/// gait's phase is each stride's own time from heel strike to heel strike (as the gait cycle
+/// is resampled, [`legsim_gait::resample`]): the plant's `gait_phase` is that on the prescribed
+/// limb and a prediction from the previous stride on the neuromuscular subject.
 pub fn phase_rms(table: &Table, average_last: usize) -> Option<f64> {
-    let truth = table.column(col::GAIT_PHASE)?;
+    let gait = table.column(col::GAIT_PHASE)?;
     let estimate = table.column(col::CONTROLLER_PHASE)?;
-    let strides = legsim_gait::complete_strides(truth);
+    let strides = legsim_gait::complete_strides(gait);
     let used = &strides[strides.len().saturating_sub(average_last)..];
-    let (first, last) = (used.first()?, used.last()?);
-    let errors: Vec<f64> = (first.start..last.end)
-        .map(|i| {
-            let d = estimate[i] - truth[i];
-            d - d.round()
+    let errors: Vec<f64> = used
+        .iter()
+        .flat_map(|s| {
+            let span = (s.end - s.start) as f64;
+            (s.start..s.end).map(move |i| {
+                let d = estimate[i] - (i - s.start) as f64 / span;
+                d - d.round()
+            })
         })
         .collect();
+    if errors.is_empty() {
+        return None;
+    }
     let mean_square = errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64;
     Some(mean_square.sqrt())
 }

@@ -551,8 +551,8 @@ struct Runs {
 }
 
 /// The sets, the adapted sets, then the variants ([`beyond`]); with [`Results::Existing`] the
-/// adapted and variant runs whose results exist. A run without a complete stride (the subject
-/// fell first) is reported by its walk alone.
+/// adapted and variant runs whose results exist. A run without a complete stride, or in which
+/// the subject fell, is reported by its walk alone.
 fn analyse_runs(
     options: &DemoOptions,
     records: &BTreeMap<String, simulate::RunRecord>,
@@ -588,10 +588,19 @@ fn analyse_runs(
         let table = table?;
         let phase_rms = beyond::phase_rms(&table, options.average_last);
         let walk = subject::Walk::of(&table, records.get(&name), phase_rms)?;
-        let strides = walk.strides_complete;
+        let (strides, ended) = (walk.strides_complete, walk.ended());
         runs.walks.insert(name.clone(), walk);
         if strides == 0 {
             eprintln!("legsim demo: {name}: no complete stride: reported by its walk alone");
+            continue;
+        }
+        // The paper's findings are about walking with a set: the strides before a fall (a
+        // stumble of one to six strides here) are the fall's, not the set's gait.
+        if ended {
+            eprintln!(
+                "legsim demo: {name}: the subject fell after {strides} complete strides: reported \
+                 by its walk alone"
+            );
             continue;
         }
         let cycle = legsim_gait::analyse(&table, options.average_last)

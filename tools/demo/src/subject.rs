@@ -126,6 +126,12 @@ pub struct Walk {
 }
 
 impl Walk {
+    /// Whether the plant ended the run (the subject fell or stepped off the belt), as far as the
+    /// run's record says (results read back without one: not known, false).
+    pub fn ended(&self) -> bool {
+        self.record.as_ref().is_some_and(|r| r.ended_at_s.is_some())
+    }
+
     /// The walk of the results `table` (with the run's record when it was simulated).
     pub fn of(
         table: &Table,

@@ -437,7 +437,11 @@ mod tests {
         assert!(a.jump_heel_off.index > 3.0, "{:?}", a.jump_heel_off);
         assert!(b.jump_heel_off.index < 0.5, "{:?}", b.jump_heel_off);
         assert!(b.jump_foot_drop.index < 0.5, "{:?}", b.jump_foot_drop);
-        assert!((a.jump_heel_off.percent - 40.0).abs() < 1e-6);
+        // Within a sample of the 1300-sample stride (0.077 %): the cycle is normalised by the
+        // samples from heel strike to heel strike, and the synthetic phase (t / 1.3 s) wraps at
+        // the sample where it rounds over (measured 39.985 %).
+        let percent = a.jump_heel_off.percent;
+        assert!((percent - 40.0).abs() < 0.077, "{percent}");
     }
 
     #[test]

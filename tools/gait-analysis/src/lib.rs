@@ -58,7 +58,8 @@ pub const STANCE_END: usize = 63;
 
 /// A fall of the phase larger than this between two samples is a wrap (a new stride).
 const WRAP_DROP: f64 = 0.5;
-/// A stride counts as complete only if its phase starts near 0 and ends near 1.
+/// A stride counts as complete only if its phase starts near 0: a heel strike, not the record's
+/// start in mid-stride.
 const EDGE_TOLERANCE: f64 = 0.05;
 
 /// Named numeric columns of equal length: what [`analyse`] reads.
@@ -204,29 +205,28 @@ pub fn complete_strides(phase: &[f64]) -> Vec<Stride> {
             end: w[1],
         })
         .filter(|s| s.end - s.start >= 2)
-        .filter(|s| phase[s.start] < EDGE_TOLERANCE && phase[s.end - 1] > 1.0 - EDGE_TOLERANCE)
+        // Heel strike to heel strike is the whole stride, however far the phase got: the
+        // neuromuscular subject's gait_phase is its stride's prediction from the previous one
+        // (a shorter stride wraps before 1, a longer one holds at 0.999), so an end test on the
+        // phase dropped every stride shorter than its predecessor by 5 % (5 of A's 20 adapted).
+        .filter(|s| phase[s.start] < EDGE_TOLERANCE)
         .collect()
 }
 
-/// One stride of `values` on the 0-100 % grid, with the gait phase as abscissa; the next
-/// stride's first sample (phase + 1) closes the cycle so that 100 % is interpolated, not guessed.
+/// One stride of `values` on the 0-100 % grid of its own duration, heel strike to heel strike
+/// (Winter 2009's normalisation; the rows are equally spaced in time): sample `i` at
+/// `(i - start) / (end - start)`, the next stride's first sample closing the cycle at 100 %.
+/// On a gait phase that runs linearly from 0 to 1 over each stride (the prescribed limb's) this
+/// is the phase itself.
 pub fn resample(phase: &[f64], values: &[f64], stride: Stride) -> Vec<f64> {
-    let mut xs = Vec::with_capacity(stride.end - stride.start + 1);
-    let mut ys = Vec::with_capacity(xs.capacity());
-    for i in stride.start..=stride.end.min(phase.len() - 1) {
-        let x = if i == stride.end {
-            phase[i] + 1.0
-        } else {
-            phase[i]
-        };
-        // A held phase (repeated value) carries no abscissa information.
-        if xs.last().is_none_or(|&last| x > last) {
-            xs.push(x);
-            ys.push(values[i]);
-        }
-    }
+    let end = stride.end.min(phase.len() - 1);
+    let span = (end - stride.start) as f64;
+    let xs: Vec<f64> = (stride.start..=end)
+        .map(|i| (i - stride.start) as f64 / span)
+        .collect();
+    let ys = &values[stride.start..=end];
     (0..POINTS)
-        .map(|k| interpolate(&xs, &ys, k as f64 / (POINTS - 1) as f64))
+        .map(|k| interpolate(&xs, ys, k as f64 / (POINTS - 1) as f64))
         .collect()
 }
 
@@ -376,6 +376,30 @@ mod tests {
         assert_eq!(
             strides,
             vec![Stride { start: 0, end: 4 }, Stride { start: 4, end: 7 }]
+        );
+    }
+
+    #[test]
+    fn a_stride_shorter_than_its_prediction_is_complete_and_spans_the_whole_cycle() {
+        // The neuromuscular subject's gait phase predicts each stride from the previous one: a
+        // shorter stride wraps at 0.6, a longer one holds at 0.999.
+        let phase = [0.0, 0.2, 0.4, 0.6, 0.0, 0.3, 0.999, 0.999, 0.999, 0.0];
+        let strides = complete_strides(&phase);
+        assert_eq!(
+            strides,
+            vec![Stride { start: 0, end: 4 }, Stride { start: 4, end: 9 }]
+        );
+        let values: Vec<f64> = (0..phase.len()).map(|i| i as f64).collect();
+        let short = resample(&phase, &values, strides[0]);
+        assert_eq!(
+            (short[0], short[POINTS / 2], short[POINTS - 1]),
+            (0.0, 2.0, 4.0)
+        );
+        // The held samples count: 50 % of the long stride is half its duration.
+        let long = resample(&phase, &values, strides[1]);
+        assert_eq!(
+            (long[0], long[POINTS / 2], long[POINTS - 1]),
+            (4.0, 6.5, 9.0)
         );
     }
 

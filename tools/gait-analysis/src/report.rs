@@ -225,7 +225,7 @@ pub fn plant_report<T: Columns + ?Sized>(
         },
         foot_off_percent: table
             .column(col::GRF_Y)
-            .and_then(|grf| foot_off_percent(phase, grf, used)),
+            .and_then(|grf| foot_off_percent(grf, used)),
         limits: limits(
             table.column(col::STOP_TORQUE).map(samples).as_deref(),
             table.column(col::DRIVE_LIMITED).map(samples).as_deref(),
@@ -237,13 +237,14 @@ pub fn plant_report<T: Columns + ?Sized>(
 /// Vertical force (N) below which the foot is off the belt: the events' threshold.
 const FOOT_OFF_FORCE: f64 = 20.0;
 
-/// The mean gait phase (%) at which the foot leaves the belt in `strides` (see
-/// [`PlantReport::foot_off_percent`]).
-fn foot_off_percent(phase: &[f64], grf: &[f64], strides: &[Stride]) -> Option<f64> {
+/// The mean share of the stride (%, heel strike to heel strike, as the cycle is resampled)
+/// at which the foot leaves the belt in `strides` (see [`PlantReport::foot_off_percent`]).
+fn foot_off_percent(grf: &[f64], strides: &[Stride]) -> Option<f64> {
     let mut sum = 0.0;
     for s in strides {
-        let off = (s.start..s.end).find(|&i| phase[i] > 0.3 && grf[i] < FOOT_OFF_FORCE)?;
-        sum += phase[off] * 100.0;
+        let share = |i: usize| (i - s.start) as f64 / (s.end - s.start) as f64;
+        let off = (s.start..s.end).find(|&i| share(i) > 0.3 && grf[i] < FOOT_OFF_FORCE)?;
+        sum += share(off) * 100.0;
     }
     (!strides.is_empty()).then(|| sum / strides.len() as f64)
 }
