@@ -92,6 +92,9 @@ pub enum Results {
     Simulate {
         /// The SSP package.
         ssp: PathBuf,
+        /// Whether the demo packs `ssp` itself (one of its outputs) or was given it (an input,
+        /// `legsim demo --ssp`).
+        packed: bool,
     },
     /// Already in `out` (a variant's file may be missing: it is then skipped).
     Existing,
@@ -104,6 +107,7 @@ impl DemoOptions {
         DemoOptions {
             results: Results::Simulate {
                 ssp: out.join("treadmill.ssp"),
+                packed: true,
             },
             out,
             sets: ["A", "B", "C", "D"].map(str::to_owned).to_vec(),
@@ -169,8 +173,14 @@ pub fn paths(options: &DemoOptions) -> legsim_cosim::output::Paths {
             .iter()
             .map(|s| format!("stride_{s}_adapted.gif")),
     );
-    if let Results::Simulate { ssp } = &options.results {
-        paths.output("the packed system in --out,", ssp);
+    match &options.results {
+        Results::Simulate { ssp, packed: true } => {
+            paths.output("the packed system in --out,", ssp);
+        }
+        Results::Simulate { ssp, packed: false } => {
+            paths.input("--ssp", ssp);
+        }
+        Results::Existing => {}
     }
     for name in files {
         paths.output(format!("{name} in --out"), out.join(name));
@@ -249,7 +259,7 @@ pub struct Analysis {
 pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
     prepare(options)?;
     let records = match &options.results {
-        Results::Simulate { ssp } => simulate::run_sets(ssp, options)?,
+        Results::Simulate { ssp, .. } => simulate::run_sets(ssp, options)?,
         Results::Existing => BTreeMap::new(),
     };
     let runs = analyse_runs(options, &records)?;

@@ -1,6 +1,7 @@
 //! `legsim demo`: the paper's treadmill experiment in co-simulation (crate `legsim-demo`). The
-//! command packs the treadmill system with the FMUs (as `legsim fmu` does), hands its options
-//! to the library and prints what it reports.
+//! command packs the treadmill system with the FMUs (as `legsim fmu` does), or takes a packaged
+//! one (`--ssp`: no cargo, no source tree), hands its options to the library and prints what it
+//! reports.
 
 use std::path::{Path, PathBuf};
 
@@ -35,8 +36,14 @@ pub struct Args {
     pub paper_only: bool,
     /// Directory of the treadmill system (SystemStructure.ssd, resources/SET_tuned.ssv);
     /// default: examples/treadmill of the source tree.
-    #[arg(long, value_name = "DIR")]
+    #[arg(long, value_name = "DIR", conflicts_with = "ssp")]
     pub system: Option<PathBuf>,
+    /// Run the experiment on this packaged system (the treadmill.ssp of `legsim fmu`, or any
+    /// package of the same contract: a `controller` and a `plant` with the paper's parameter
+    /// sets), as it is: nothing is built or packed, so neither cargo nor the source tree is
+    /// needed.
+    #[arg(long, value_name = "FILE.ssp", conflicts_with_all = ["no_build", "from_csv"])]
+    pub ssp: Option<PathBuf>,
     /// Override a parameter of every run, INSTANCE.NAME=VALUE (repeatable), after the
     /// protocol's own (e.g. `--param plant.residual_limb=1` for the held walker;
     /// `--param plant.subject=2` for the neuromuscular amputee, each set then at first exposure
@@ -56,7 +63,11 @@ impl Args {
                 Results::Existing
             } else {
                 Results::Simulate {
-                    ssp: self.out.join("treadmill.ssp"),
+                    ssp: self
+                        .ssp
+                        .clone()
+                        .unwrap_or_else(|| self.out.join("treadmill.ssp")),
+                    packed: self.ssp.is_none(),
                 }
             },
             paper_only: self.paper_only,
@@ -67,15 +78,20 @@ impl Args {
 
 pub fn run(args: Args) -> Result<()> {
     let options = args.options();
-    if options.results != Results::Existing {
-        // The staged system is read while the demo writes into --out.
-        let system = args.system.clone().unwrap_or_else(pack::treadmill_dir);
-        legsim_demo::paths(&options)
-            .input("--system", system)
-            .check()?;
+    match (&options.results, &args.ssp) {
+        (Results::Existing, _) => {}
+        // `--ssp` is among the demo's inputs (never one of its outputs).
+        (_, Some(_)) => legsim_demo::paths(&options).check()?,
+        (_, None) => {
+            // The staged system is read while the demo writes into --out.
+            let system = args.system.clone().unwrap_or_else(pack::treadmill_dir);
+            legsim_demo::paths(&options)
+                .input("--system", system)
+                .check()?;
+        }
     }
     legsim_demo::prepare(&options)?;
-    if let Results::Simulate { ssp } = &options.results {
+    if let Results::Simulate { ssp, packed: true } = &options.results {
         pack_treadmill(&args, ssp)?;
     }
     let analysis = legsim_demo::analyse(&options)?;
