@@ -263,36 +263,22 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
         Results::Existing => BTreeMap::new(),
     };
     let runs = analyse_runs(options, &records)?;
-    let summarise = |cycles: &BTreeMap<String, GaitCycle>| -> Summaries {
+    // Each cycle's summary with its run's report on the plant; `run` names the run of a key
+    // (the adapted cycles are keyed by their set or variant, their runs `<key>_adapted`).
+    let summarise = |cycles: &BTreeMap<String, GaitCycle>, run: fn(&str) -> String| -> Summaries {
         cycles
             .iter()
-            .map(|(name, cycle)| {
-                let mut summary = summary::summarise(name, cycle);
-                summary.plant_report = runs.reports.get(name).copied();
-                (name.clone(), summary)
+            .map(|(key, cycle)| {
+                let mut summary = summary::summarise(key, cycle);
+                summary.plant_report = runs.reports.get(&run(key)).copied();
+                (key.clone(), summary)
             })
             .collect()
     };
-    let summaries = summarise(&runs.cycles);
-    let variants = summarise(&runs.variant_cycles);
-    let adapted: Summaries = runs
-        .adapted_cycles
-        .iter()
-        .map(|(set, cycle)| {
-            let mut summary = summary::summarise(set, cycle);
-            summary.plant_report = runs.reports.get(&subject::adapted_name(set)).copied();
-            (set.clone(), summary)
-        })
-        .collect();
-    let variants_adapted: Summaries = runs
-        .adapted_variant_cycles
-        .iter()
-        .map(|(variant, cycle)| {
-            let mut summary = summary::summarise(variant, cycle);
-            summary.plant_report = runs.reports.get(&subject::adapted_name(variant)).copied();
-            (variant.clone(), summary)
-        })
-        .collect();
+    let summaries = summarise(&runs.cycles, str::to_owned);
+    let variants = summarise(&runs.variant_cycles, str::to_owned);
+    let adapted = summarise(&runs.adapted_cycles, subject::adapted_name);
+    let variants_adapted = summarise(&runs.adapted_variant_cycles, subject::adapted_name);
     let mut findings_adapted = findings::evaluate(&adapted);
     let mut findings = findings::evaluate(&summaries);
     if !options.paper_only {
@@ -310,13 +296,12 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
                 &runs.adapted_cycles,
                 &runs.adapted_variant_cycles,
             ));
-            // The adapted runs' phase errors under the names the finding reads.
-            let adapted_rms: BTreeMap<String, f64> = ["B", "B_phase_mode"]
+            // The adapted runs' phase errors under their set's or variant's name, as the
+            // finding reads the first exposure's.
+            let adapted_rms: BTreeMap<String, f64> = runs
+                .phase_rms
                 .iter()
-                .filter_map(|n| {
-                    let rms = runs.phase_rms.get(&subject::adapted_name(n))?;
-                    Some((n.to_string(), *rms))
-                })
+                .filter_map(|(run, rms)| Some((subject::adapted_key(run)?.to_owned(), *rms)))
                 .collect();
             findings_adapted.push(beyond::state_phase(&adapted_rms));
         }
@@ -355,7 +340,7 @@ impl Analysis {
             )
             .filter_map(|(name, s)| Some((name, s.plant_report.as_ref()?)))
             .collect();
-        let neuromuscular = self.walks.keys().any(|n| n.ends_with("_adapted"));
+        let neuromuscular = self.walks.keys().any(|n| subject::adapted_key(n).is_some());
         let heading = if neuromuscular {
             "first exposure (the subject's gains found with the ideal ankle):\n"
         } else {
@@ -605,7 +590,7 @@ fn analyse_runs(
             continue;
         }
         // The paper's findings are about walking with a set: the strides before a fall (a
-        // stumble of one to six strides here) are the fall's, not the set's gait.
+        // stumble of a few strides here) are the fall's, not the set's gait.
         if ended {
             eprintln!(
                 "legsim demo: {name}: the subject fell after {strides} complete strides: reported \
@@ -903,7 +888,7 @@ mod tests {
             complete_strides(&phase),
             vec![Stride { start: 0, end: 4 }, Stride { start: 4, end: 7 }]
         );
-        let cycle = resample(&phase, &phase, Stride { start: 0, end: 4 });
+        let cycle = resample(&phase, Stride { start: 0, end: 4 });
         assert!((interpolate(&[0.0, 1.0], &[0.0, 2.0], 0.5) - 1.0).abs() < 1e-12);
         assert_eq!(cycle.len(), POINTS);
     }

@@ -36,7 +36,7 @@ pub struct Run {
 /// neuromuscular subject, adapted (the gains re-optimised with the variant in the loop).
 pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
     let neuromuscular = subject::subject_code(&options.params)? == subject::NEUROMUSCULAR;
-    let mut runs: Vec<Run> = options
+    let sets: Vec<Run> = options
         .sets
         .iter()
         .map(|s| Run {
@@ -47,46 +47,50 @@ pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
             variant: None,
         })
         .collect();
-    if neuromuscular {
-        for set in &options.sets {
-            let Some(extra) = subject::adapted_params(set) else {
-                bail!("no adapted gains for set {set}");
-            };
-            runs.push(Run {
-                name: subject::adapted_name(set),
-                set: set.clone(),
-                exposure: Exposure::Adapted,
-                extra,
-                variant: None,
-            });
-        }
-    }
-    if !options.paper_only {
-        runs.extend(variants_of(&options.sets).map(|v| Run {
-            name: v.name.to_owned(),
-            set: v.set.to_owned(),
-            exposure: Exposure::FirstExposure,
-            extra: vec![v.param.to_owned()],
-            variant: Some(v.name),
-        }));
-        if neuromuscular {
-            for v in variants_of(&options.sets) {
-                let Some(gains) = subject::adapted_params(v.name) else {
-                    bail!("no adapted gains for the variant {}", v.name);
-                };
-                let mut extra = vec![v.param.to_owned()];
-                extra.extend(gains);
-                runs.push(Run {
-                    name: subject::adapted_name(v.name),
-                    set: v.set.to_owned(),
-                    exposure: Exposure::Adapted,
-                    extra,
-                    variant: Some(v.name),
-                });
-            }
-        }
+    let variants: Vec<Run> = if options.paper_only {
+        Vec::new()
+    } else {
+        variants_of(&options.sets)
+            .map(|v| Run {
+                name: v.name.to_owned(),
+                set: v.set.to_owned(),
+                exposure: Exposure::FirstExposure,
+                extra: vec![v.param.to_owned()],
+                variant: Some(v.name),
+            })
+            .collect()
+    };
+    let mut runs = Vec::new();
+    for group in [sets, variants] {
+        let adapted = if neuromuscular {
+            group.iter().map(Run::adapted).collect::<Result<Vec<_>>>()?
+        } else {
+            Vec::new()
+        };
+        runs.extend(group);
+        runs.extend(adapted);
     }
     Ok(runs)
+}
+
+impl Run {
+    /// This first-exposure run with the subject adapted to its set or variant
+    /// (`<name>_adapted`: its own parameters, then the adapted gains).
+    fn adapted(&self) -> Result<Run> {
+        let key = self.variant.unwrap_or(&self.set);
+        let Some(gains) = subject::adapted_params(key) else {
+            bail!("no adapted gains for {key}");
+        };
+        let mut extra = self.extra.clone();
+        extra.extend(gains);
+        Ok(Run {
+            name: subject::adapted_name(key),
+            set: self.set.clone(),
+            exposure: Exposure::Adapted,
+            extra,
+            variant: self.variant,
+        })
+    }
 }
 
 /// How a run's controller phase was synchronised with the subject, and how the run ended.

@@ -73,8 +73,15 @@ pub enum Exposure {
 
 /// The run name of set `set` adapted (`A_adapted`).
 pub fn adapted_name(set: &str) -> String {
-    format!("{set}_adapted")
+    format!("{set}{ADAPTED_SUFFIX}")
 }
+
+/// The set (or variant) of an adapted run's name (`A` of `A_adapted`); `None` for another run.
+pub fn adapted_key(run: &str) -> Option<&str> {
+    run.strip_suffix(ADAPTED_SUFFIX)
+}
+
+const ADAPTED_SUFFIX: &str = "_adapted";
 
 /// The adapted gains of `set` as the plant's parameters (`plant.gain_<name>=value`); `None`
 /// for a set without committed adapted gains.

@@ -117,6 +117,13 @@ fn device_csv_with(
     log
 }
 
+/// The plant's signals to the controller: the master's column, the device log's.
+const PLANT_SIGNALS: [(&str, &str); 3] = [
+    ("plant.ankle_angle", "ankle_angle"),
+    ("plant.ankle_velocity", "ankle_velocity"),
+    ("plant.heel_force", "heel_force"),
+];
+
 fn max_difference(
     master: &(Vec<String>, Vec<Vec<f64>>),
     device: &(Vec<String>, Vec<Vec<f64>>),
@@ -189,16 +196,14 @@ fn sil_on_the_neuromuscular_subject_equals_the_co_simulation() {
         Coupling::GaussSeidel,
         args,
     ));
+    let pairs = [
+        ("controller.ankle_torque", "controller.ankle_torque"),
+        ("controller.phase", "controller.phase"),
+    ];
     let worst = max_difference(
         &master,
         &device,
-        &[
-            ("plant.ankle_angle", "ankle_angle"),
-            ("plant.ankle_velocity", "ankle_velocity"),
-            ("plant.heel_force", "heel_force"),
-            ("controller.ankle_torque", "controller.ankle_torque"),
-            ("controller.phase", "controller.phase"),
-        ],
+        &[PLANT_SIGNALS.as_slice(), &pairs].concat(),
     );
     assert_eq!(worst, 0.0, "largest difference {worst}");
     // The whole body walked (the trunk pitches only with subject = 2).
@@ -211,15 +216,7 @@ fn sil_jacobi_equals_the_jacobi_co_simulation() {
     let dir = tempfile::tempdir().unwrap();
     let master = read_csv_text(&master_csv(dir.path(), 4.0, MasterCoupling::Jacobi));
     let device = read_csv(&device_csv(dir.path(), 4.0, Coupling::Jacobi));
-    let worst = max_difference(
-        &master,
-        &device,
-        &[
-            ("plant.ankle_angle", "ankle_angle"),
-            ("plant.ankle_velocity", "ankle_velocity"),
-            ("plant.heel_force", "heel_force"),
-        ],
-    );
+    let worst = max_difference(&master, &device, &PLANT_SIGNALS);
     assert!(worst <= 1e-9, "largest difference {worst}");
 }
 

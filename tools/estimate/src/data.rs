@@ -239,7 +239,7 @@ fn read_results(text: &str) -> Result<GaitData, DataError> {
     let phase = table.require(col::GAIT_PHASE).map_err(other)?;
     let strides = legsim_gait::complete_strides(phase);
     let velocity = table.require("plant.ankle_velocity").map_err(other)?;
-    let velocity = legsim_gait::ensemble(phase, velocity, &strides).map_err(other)?;
+    let velocity = legsim_gait::ensemble(velocity, &strides).map_err(other)?;
     // 0 .. 99 %: the 100 % point is the next stride's 0 %.
     let points = legsim_gait::POINTS - 1;
     Ok(GaitData {

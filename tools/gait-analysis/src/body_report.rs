@@ -137,20 +137,8 @@ fn intact_humps(force: &[f64], strikes: &[usize], weight: f64) -> Option<GrfHump
         return None;
     }
     let mut mean = vec![0.0; POINTS];
-    for s in &strides {
-        // A phase that rises linearly from strike to strike, the next stride's first sample 1.
-        let n = (s.end - s.start) as f64;
-        let phase: Vec<f64> = (s.start..=s.end)
-            .map(|i| (i - s.start) as f64 / n)
-            .collect();
-        let local = Stride {
-            start: 0,
-            end: phase.len() - 1,
-        };
-        let mut shifted = phase.clone();
-        *shifted.last_mut()? = 0.0;
-        let curve = resample(&shifted, &force[s.start..=s.end], local);
-        for (m, v) in mean.iter_mut().zip(curve) {
+    for &s in &strides {
+        for (m, v) in mean.iter_mut().zip(resample(force, s)) {
             *m += v / weight / strides.len() as f64;
         }
     }

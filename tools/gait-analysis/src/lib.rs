@@ -155,13 +155,8 @@ pub fn analyse<T: Columns + ?Sized>(table: &T, average_last: usize) -> Result<Ga
         );
     }
     let used = last_strides(&complete, average_last);
-    let curve = |name| ensemble(phase, table.require(name)?, used);
-    let optional = |name| {
-        table
-            .column(name)
-            .map(|v| ensemble(phase, v, used))
-            .transpose()
-    };
+    let curve = |name| ensemble(table.require(name)?, used);
+    let optional = |name| table.column(name).map(|v| ensemble(v, used)).transpose();
     Ok(GaitCycle {
         strides_complete: complete.len(),
         strides_used: used.len(),
@@ -218,8 +213,8 @@ pub fn complete_strides(phase: &[f64]) -> Vec<Stride> {
 /// `(i - start) / (end - start)`, the next stride's first sample closing the cycle at 100 %.
 /// On a gait phase that runs linearly from 0 to 1 over each stride (the prescribed limb's) this
 /// is the phase itself.
-pub fn resample(phase: &[f64], values: &[f64], stride: Stride) -> Vec<f64> {
-    let end = stride.end.min(phase.len() - 1);
+pub fn resample(values: &[f64], stride: Stride) -> Vec<f64> {
+    let end = stride.end.min(values.len() - 1);
     let span = (end - stride.start) as f64;
     let xs: Vec<f64> = (stride.start..=end)
         .map(|i| (i - stride.start) as f64 / span)
@@ -241,14 +236,11 @@ pub fn interpolate(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 }
 
 /// Per-percent mean and sample SD over the strides.
-pub fn ensemble(phase: &[f64], values: &[f64], strides: &[Stride]) -> Result<Curve> {
+pub fn ensemble(values: &[f64], strides: &[Stride]) -> Result<Curve> {
     if strides.is_empty() {
         bail!("no stride to average");
     }
-    let cycles: Vec<Vec<f64>> = strides
-        .iter()
-        .map(|&s| resample(phase, values, s))
-        .collect();
+    let cycles: Vec<Vec<f64>> = strides.iter().map(|&s| resample(values, s)).collect();
     let n = cycles.len() as f64;
     let mean: Vec<f64> = (0..POINTS)
         .map(|k| cycles.iter().map(|c| c[k]).sum::<f64>() / n)
@@ -390,13 +382,13 @@ mod tests {
             vec![Stride { start: 0, end: 4 }, Stride { start: 4, end: 9 }]
         );
         let values: Vec<f64> = (0..phase.len()).map(|i| i as f64).collect();
-        let short = resample(&phase, &values, strides[0]);
+        let short = resample(&values, strides[0]);
         assert_eq!(
             (short[0], short[POINTS / 2], short[POINTS - 1]),
             (0.0, 2.0, 4.0)
         );
         // The held samples count: 50 % of the long stride is half its duration.
-        let long = resample(&phase, &values, strides[1]);
+        let long = resample(&values, strides[1]);
         assert_eq!(
             (long[0], long[POINTS / 2], long[POINTS - 1]),
             (4.0, 6.5, 9.0)
@@ -413,7 +405,9 @@ mod tests {
     fn resampling_puts_100_percent_on_the_next_heel_strike() {
         let phase = [0.0, 0.25, 0.5, 0.75, 0.0];
         let values = [0.0, 1.0, 2.0, 3.0, 4.0];
-        let cycle = resample(&phase, &values, Stride { start: 0, end: 4 });
+        let stride = Stride { start: 0, end: 4 };
+        assert_eq!(complete_strides(&phase), vec![stride]);
+        let cycle = resample(&values, stride);
         assert_eq!(cycle.len(), POINTS);
         assert!((cycle[50] - 2.0).abs() < 1e-12);
         assert!((cycle[100] - 4.0).abs() < 1e-12);

@@ -194,10 +194,10 @@ pub fn plant_report<T: Columns + ?Sized>(
     let angle = table.require(col::ANKLE_ANGLE)?;
     let to_deg = |v: &[f64]| -> Vec<f64> { v.iter().map(|a| a.to_degrees()).collect() };
     let scaled = |name: &str, by: f64| -> Result<Vec<f64>> {
-        let curve = ensemble(phase, table.require(name)?, used)?;
+        let curve = ensemble(table.require(name)?, used)?;
         Ok(curve.mean.iter().map(|v| v / by).collect())
     };
-    let angle_mean = to_deg(&ensemble(phase, angle, used)?.mean);
+    let angle_mean = to_deg(&ensemble(angle, used)?.mean);
     let samples = |v: &[f64]| -> Vec<f64> { stride_samples(v, used) };
     let mass = subject.body_mass_kg;
     let normative = |q| schwartz2008(group, q);

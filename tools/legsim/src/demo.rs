@@ -78,17 +78,17 @@ impl Args {
 
 pub fn run(args: Args) -> Result<()> {
     let options = args.options();
-    match (&options.results, &args.ssp) {
-        (Results::Existing, _) => {}
-        // `--ssp` is among the demo's inputs (never one of its outputs).
-        (_, Some(_)) => legsim_demo::paths(&options).check()?,
-        (_, None) => {
-            // The staged system is read while the demo writes into --out.
+    match &options.results {
+        Results::Existing => {}
+        // The staged system is read while the demo writes into --out.
+        Results::Simulate { packed: true, .. } => {
             let system = args.system.clone().unwrap_or_else(pack::treadmill_dir);
             legsim_demo::paths(&options)
                 .input("--system", system)
                 .check()?;
         }
+        // `--ssp` is among the demo's inputs (never one of its outputs).
+        Results::Simulate { packed: false, .. } => legsim_demo::paths(&options).check()?,
     }
     legsim_demo::prepare(&options)?;
     if let Results::Simulate { ssp, packed: true } = &options.results {

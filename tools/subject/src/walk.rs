@@ -281,19 +281,15 @@ fn paper_controller(
     impedance_controller::paper_set(set.name())?
         .apply_to(&mut c)
         .ok()?;
-    let vr = info.value_reference("stride_period")? as usize;
-    info.variables[vr].write(&mut c, stride_period).ok()?;
+    let var = |name: &str| Some(&info.variables[info.value_reference(name)? as usize]);
+    var("stride_period")?.write(&mut c, stride_period).ok()?;
     for (i, change) in equilibrium_change.iter().enumerate() {
-        let v = &info.variables[info.value_reference(&format!("theta_eq[{i}]"))? as usize];
+        let v = var(&format!("theta_eq[{i}]"))?;
         let value = (v.get)(&c) + change;
         v.write(&mut c, value).ok()?;
     }
-    let eq_blend = info.value_reference("eq_blend")? as usize;
-    info.variables[eq_blend]
-        .write(&mut c, features.eq_blend)
-        .ok()?;
-    let phase_mode = info.value_reference("phase_mode")? as usize;
-    info.variables[phase_mode]
+    var("eq_blend")?.write(&mut c, features.eq_blend).ok()?;
+    var("phase_mode")?
         .write(&mut c, features.phase_mode as f64)
         .ok()?;
     c.check_parameters().ok()?;
