@@ -290,6 +290,20 @@ def demo_memory(cfg, extra=()):
             "how": "/usr/bin/time -v" if gnu_time.exists() else "getrusage(RUSAGE_CHILDREN)"}
 
 
+def demo_rerun(cfg):
+    """The README's first command a second time: `cargo run --release -p legsim -- demo --out
+    OUT` after one has built everything and written OUT (cargo's up-to-date checks, the demo's
+    own build of the FMU binaries, the experiment)."""
+    walls = []
+    cmd = ["cargo", "run", "--release", "--quiet", "-p", "legsim", "--"]
+    with tempfile.TemporaryDirectory() as out:
+        wall([*cmd, "demo", "--out", out], cwd=ROOT)
+        for r in range(cfg.demo_rounds):
+            log(f"cargo run --release -p legsim -- demo (again) round {r + 1}/{cfg.demo_rounds}")
+            walls.append(wall([*cmd, "demo", "--out", out], cwd=ROOT))
+    return {"wall": summary(walls)}
+
+
 def device_loop(cfg):
     """`legsim device` SIL in real time at 1 kHz, once per overrun policy. The overhead is the
     report's per-period `overhead_us` (work minus the controller's FMU calls minus the plant's
@@ -355,9 +369,11 @@ def main():
     # subject with its variants at both exposures, beside it.
     demo = demo_memory(cfg, ("--param", "plant.subject=0"))
     demo_default = demo_memory(cfg)
-    # Issue 28's target for the experiment on the neuromuscular subject: the four sets at first
-    # exposure and adapted (the adapted gains read, not recomputed), each after its warm-up.
-    demo_subject = demo_memory(cfg, ("--paper-only", "--param", "plant.subject=2"))
+    # Issue 28's targets for the experiment on the neuromuscular subject (the default): the four
+    # sets at first exposure and adapted, the adapted gains and their strides read, not
+    # recomputed; and the README's command run a second time.
+    demo_subject = demo_memory(cfg, ("--paper-only",))
+    rerun = demo_rerun(cfg)
     device = device_loop(cfg)
     total = time.perf_counter() - started
     load_after = os.getloadavg()
@@ -429,8 +445,11 @@ def main():
             {k: (v / 2**20 if k in ("median", "min", "max") else v)
              for k, v in demo_default["rss"].items()}, " MiB")
     t.time("memory", "legsim demo --no-build: wall time", demo_default["wall"])
-    t.time("memory", "legsim demo --no-build --paper-only --param plant.subject=2 (4 sets, first "
-           "exposure and adapted, warm-ups): wall time", demo_subject["wall"], "< 3 s", 3.0)
+    t.time("memory", "legsim demo --no-build --paper-only (the default subject, 4 sets at first "
+           "exposure, after their warm-ups, and adapted, at their strides on record): wall time",
+           demo_subject["wall"], "< 3 s", 3.0)
+    t.time("memory", "cargo run --release -p legsim -- demo --out OUT, a second time (cargo's "
+           "checks, the demo's FMU build, the full demo): wall time", rerun["wall"], "< 5 s", 5.0)
     for policy, r in device.items():
         secs = f"{cfg.device_seconds:g} s"
         rate = r["achieved_rate_hz"]
@@ -510,7 +529,7 @@ def main():
     if a.json:
         a.json.write_text(json.dumps({"machine": info, "criterion": crit, "estimator": est,
                                       "cvxpy": cvx, "master": master, "closed_loop": closed,
-                                      "demo": demo, "demo_subject": demo_subject,
+                                      "demo": demo, "demo_subject": demo_subject, "demo_rerun": rerun,
                                       "device": device}, indent=1))
 
 

@@ -19,7 +19,7 @@ use anyhow::{Context, Result};
 use legsim_import::InstanceOptions;
 
 // FMI 2.0 and FMI 3.0 components alike (dispatch on fmiVersion).
-use crate::recorder::Recorder;
+use crate::recorder::{Recorded, Recorder};
 use crate::ssp::{Package, SystemStructure};
 use legsim_import::component::Instance;
 
@@ -225,6 +225,26 @@ fn record_end<W: Write>(
 /// Runs the system in `package` and streams the CSV to `out`. On a failure the rows so far
 /// are flushed and the error names instance, function, time, status and the FMU's log.
 pub fn run<W: Write>(package: &Package, options: &RunOptions, out: W) -> Result<RunSummary> {
+    run_capturing(package, options, out, false).map(|(summary, _)| summary)
+}
+
+/// [`run`], keeping the rows as numbers too ([`Recorded`]): what an analysis of the run reads
+/// instead of parsing its CSV again (the same bits).
+pub fn run_recorded<W: Write>(
+    package: &Package,
+    options: &RunOptions,
+    out: W,
+) -> Result<(RunSummary, Recorded)> {
+    let (summary, recorded) = run_capturing(package, options, out, true)?;
+    Ok((summary, recorded.unwrap_or_default()))
+}
+
+fn run_capturing<W: Write>(
+    package: &Package,
+    options: &RunOptions,
+    out: W,
+    capture: bool,
+) -> Result<(RunSummary, Option<Recorded>)> {
     let system = &package.structure;
     let members = members::open_members(package)?;
     if options.rollback.is_some() {
@@ -259,6 +279,13 @@ pub fn run<W: Write>(package: &Package, options: &RunOptions, out: W) -> Result<
     let mut instances = instantiate_all(&members, options, start, stop)?;
     initialize(system, &members, &mut instances, options)?;
     let mut recorder = Recorder::new(out, &plan.recording.columns, step)?;
+    if capture {
+        // The rows at every step and the start, and one where an FMU ends the run; a longer
+        // run than 2^21 rows (35 min at 1 ms) grows the columns as it goes.
+        let rows = usize::try_from(plan.steps).map_or(0, |steps| steps.saturating_add(2));
+        let rows = rows.min(1 << 21);
+        recorder = recorder.capturing(&plan.recording.columns, rows);
+    }
     let mut progress = Progress::new(options.progress, plan.steps);
     let result = match &mut control {
         None => loop_body(&mut plan, &mut instances, &mut recorder, &mut progress),
@@ -283,7 +310,7 @@ pub fn run<W: Write>(package: &Package, options: &RunOptions, out: W) -> Result<
     for instance in &mut instances {
         instance.terminate()?;
     }
-    Ok(RunSummary {
+    let summary = RunSummary {
         rows,
         start_time: plan.start,
         stop_time: ended
@@ -294,7 +321,8 @@ pub fn run<W: Write>(package: &Package, options: &RunOptions, out: W) -> Result<
         rejected_steps: control.as_ref().map_or(0, |c| c.rejected_steps),
         substeps: control.as_ref().map_or(0, |c| c.substeps),
         ended,
-    })
+    };
+    Ok((summary, recorder.take_recorded()))
 }
 
 /// Opens `ssp` and runs it, writing the CSV to `out_path` through a temporary file beside it
@@ -313,8 +341,23 @@ pub fn run_to_output(
     options: &RunOptions,
     out_path: &Path,
 ) -> Result<RunSummary> {
+    to_output(out_path, |out| run(package, options, out))
+}
+
+/// [`run_to_output`], keeping the rows as numbers too ([`run_recorded`]).
+pub fn run_to_output_recorded(
+    package: &Package,
+    options: &RunOptions,
+    out_path: &Path,
+) -> Result<(RunSummary, Recorded)> {
+    to_output(out_path, |out| run_recorded(package, options, out))
+}
+
+/// `run` into `out_path` through a temporary file: committed if it succeeds, else the rows so
+/// far kept where the error says.
+fn to_output<T>(out_path: &Path, run: impl FnOnce(&std::fs::File) -> Result<T>) -> Result<T> {
     let out = crate::output::AtomicOutput::create(out_path)?;
-    match run(package, options, out.file()) {
+    match run(out.file()) {
         Ok(summary) => {
             out.commit()?;
             Ok(summary)

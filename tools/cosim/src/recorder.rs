@@ -52,6 +52,21 @@ pub struct Recorder<W: Write> {
     next_check_row: u64,
     rows: u64,
     time_scale: f64,
+    /// The rows as numbers too ([`Recorder::capturing`]).
+    captured: Option<Recorded>,
+}
+
+/// A run's rows as numbers, column by column (`time` first): exactly the values its CSV holds,
+/// which prints each number as its shortest round-trip form, so reading the CSV back gives
+/// these bits. What a caller that analyses the run keeps instead of reading its CSV again.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Recorded {
+    /// `time`, then `INSTANCE.VARIABLE` per recorded column (the CSV's header).
+    pub names: Vec<String>,
+    /// One vector per name, one value per row; a text cell is NaN here.
+    pub columns: Vec<Vec<f64>>,
+    /// The first column that held a text (a String variable), if one did.
+    pub text_column: Option<String>,
 }
 
 /// Decimal digits that print `t0 + n*h` without binary noise (e.g. 0.30000000000000004 for
@@ -90,7 +105,27 @@ impl<W: Write> Recorder<W> {
             next_check_row: 1,
             rows: 0,
             time_scale: time_scale(step),
+            captured: None,
         })
+    }
+
+    /// Keeps every row as numbers as well ([`Recorded`], taken with [`Recorder::take_recorded`]),
+    /// room made for `rows` of them (the run's communication points: no copying as they grow).
+    pub fn capturing(mut self, columns: &[String], rows: usize) -> Self {
+        let names: Vec<String> = std::iter::once("time".to_owned())
+            .chain(columns.iter().cloned())
+            .collect();
+        self.captured = Some(Recorded {
+            columns: vec![Vec::with_capacity(rows); names.len()],
+            names,
+            text_column: None,
+        });
+        self
+    }
+
+    /// The rows kept so far ([`Recorder::capturing`]; `None` without it).
+    pub fn take_recorded(&mut self) -> Option<Recorded> {
+        self.captured.take()
     }
 
     /// Writes one row of numbers ([`Recorder::row_cells`]).
@@ -111,11 +146,21 @@ impl<W: Write> Recorder<W> {
         let line = &mut self.line;
         line.clear();
         push_f64(line, t);
-        for v in values {
+        let mut captured = self.captured.as_mut().map(|c| c.row(t));
+        for (column, v) in (1..).zip(values) {
             line.push(b',');
-            match v {
-                Cell::Number(v) => push_f64(line, v),
-                Cell::Text(text) => push_quoted(line, text),
+            let number = match v {
+                Cell::Number(v) => {
+                    push_f64(line, v);
+                    v
+                }
+                Cell::Text(text) => {
+                    push_quoted(line, text);
+                    f64::NAN
+                }
+            };
+            if let Some(captured) = captured.as_mut() {
+                captured.push(column, number, matches!(v, Cell::Text(_)));
             }
         }
         line.push(b'\n');
@@ -176,6 +221,22 @@ impl<W: Write> Recorder<W> {
         while self.pending.front().is_some_and(|end| *end <= accepted) {
             self.pending.pop_front();
             self.written += 1;
+        }
+    }
+}
+
+impl Recorded {
+    /// Starts a row at time `t`.
+    fn row(&mut self, t: f64) -> &mut Recorded {
+        self.columns[0].push(t);
+        self
+    }
+
+    /// The row's value in `column` (1 = the first after `time`).
+    fn push(&mut self, column: usize, value: f64, text: bool) {
+        self.columns[column].push(value);
+        if text && self.text_column.is_none() {
+            self.text_column = Some(self.names[column].clone());
         }
     }
 }
@@ -409,6 +470,51 @@ mod tests {
         }
         let text = String::from_utf8(buf).unwrap();
         assert_eq!(text, "time,a.x\n0.3,0.3333333333333333\n");
+    }
+
+    #[test]
+    fn the_rows_kept_are_the_csvs_numbers_to_the_bit() {
+        let columns = ["a.x".to_string(), "a.s".to_string(), "b.y".to_string()];
+        let values = [
+            0.1 + 0.2,
+            -0.0,
+            1e-300,
+            f64::MAX,
+            233_115_890_514_796.0 + 0.125,
+            -7.5e-7,
+        ];
+        let mut buf = Vec::new();
+        let recorded = {
+            let mut r = Recorder::new(&mut buf, &columns, 1e-3)
+                .unwrap()
+                .capturing(&columns, 1);
+            for (n, v) in values.iter().enumerate() {
+                let cells = [Cell::Number(*v), Cell::Text("a, \"b\""), Cell::Number(-v)];
+                r.row_cells(n as f64 * 1e-3, cells.into_iter()).unwrap();
+            }
+            r.flush().unwrap();
+            r.take_recorded().unwrap()
+        };
+        assert_eq!(recorded.names, ["time", "a.x", "a.s", "b.y"]);
+        assert_eq!(recorded.text_column.as_deref(), Some("a.s"));
+        let text = String::from_utf8(buf).unwrap();
+        let mut csv = csv::Reader::from_reader(text.as_bytes());
+        let mut rows = 0;
+        for (n, record) in csv.records().enumerate() {
+            let record = record.unwrap();
+            for (column, field) in [0, 1, 3].map(|c| (c, &record[c])) {
+                let read: f64 = field.parse().unwrap();
+                assert_eq!(
+                    read.to_bits(),
+                    recorded.columns[column][n].to_bits(),
+                    "{field}"
+                );
+            }
+            assert!(recorded.columns[2][n].is_nan());
+            rows += 1;
+        }
+        assert_eq!(rows, values.len());
+        assert!(recorded.columns.iter().all(|c| c.len() == rows));
     }
 
     /// A disk that fills after `room` bytes: it takes what fits, then fails.

@@ -115,24 +115,19 @@ struct View {
 /// results. Returns the files written.
 pub fn write_stride_figures(
     out: &Path,
-    sets: &[String],
+    runs: &[(&str, &Table)],
     params: &[String],
 ) -> Result<Option<Vec<PathBuf>>> {
-    if sets.is_empty() {
+    if runs.is_empty() {
         eprintln!("legsim demo: no stride animations: no run completed a stride");
         return Ok(None);
     }
     let plant = configured_plant(params)?;
     let figure = Figure::of(&plant);
-    let mut strides = Vec::with_capacity(sets.len());
-    // Each results file read in parallel, the strides taken in order.
-    let loaded: Vec<Result<Stride>> = {
-        use rayon::prelude::*;
-        sets.par_iter()
-            .map(|set| load_last_stride(&results_path(out, set), set, &figure))
-            .collect()
-    };
-    for loaded in loaded {
+    let mut strides = Vec::with_capacity(runs.len());
+    for (run, table) in runs {
+        let loaded = stride_of(table, run, &figure)
+            .with_context(|| format!("stride animation of {}", results_path(out, run).display()));
         match loaded {
             Ok(stride) => strides.push(stride),
             Err(e) if is_missing_column(&e) => {
@@ -153,14 +148,18 @@ pub fn draw_stride_figures(
     strides: &[Stride],
     belt_speed: f64,
 ) -> Result<Vec<PathBuf>> {
+    use rayon::prelude::*;
     register_font_file(&font_path())?;
     let view = view_of(strides, belt_speed);
-    let mut written = Vec::new();
-    for stride in strides {
-        let path = out.join(format!("stride_{}.gif", stride.set));
-        write_gif(&path, stride, &view)?;
-        written.push(path);
-    }
+    // Each animation encoded on its own thread (their LZW compression is most of the time).
+    let mut written = strides
+        .par_iter()
+        .map(|stride| {
+            let path = out.join(format!("stride_{}.gif", stride.set));
+            write_gif(&path, stride, &view)?;
+            Ok(path)
+        })
+        .collect::<Result<Vec<_>>>()?;
     let png = out.join("stride_phases.png");
     write_phase_grid(&png, strides, &view)?;
     written.push(png);
@@ -953,8 +952,13 @@ mod tests {
         for set in &sets {
             synthetic_csv(&results_path(dir.path(), set), 3, None);
         }
+        let tables: Vec<Table> = sets
+            .iter()
+            .map(|set| Table::read_csv(&results_path(dir.path(), set)).unwrap())
+            .collect();
+        let runs: Vec<(&str, &Table)> = sets.iter().map(String::as_str).zip(&tables).collect();
         // The prescribed limb's figures (the demo's default subject is drawn whole, below).
-        write_stride_figures(dir.path(), &sets, &["plant.subject=0".to_owned()]).unwrap();
+        write_stride_figures(dir.path(), &runs, &["plant.subject=0".to_owned()]).unwrap();
         for set in &sets {
             let gif = dir.path().join(format!("stride_{set}.gif"));
             let bytes = std::fs::read(&gif).unwrap();
@@ -989,7 +993,8 @@ mod tests {
             assert!(body.legs[1].ankle[1] < body.legs[1].knee[1]);
         }
         if have_font() {
-            write_stride_figures(dir.path(), &["A".to_owned()], &params).unwrap();
+            let table = Table::read_csv(&path).unwrap();
+            write_stride_figures(dir.path(), &[("A", &table)], &params).unwrap();
             assert!(dir.path().join("stride_A.gif").exists());
         }
     }
@@ -1023,7 +1028,8 @@ mod tests {
         assert!(text.contains("results_A.csv"), "{text}");
         assert!(is_missing_column(&err));
         // The demo skips the figures of such a file with a warning instead of failing.
-        write_stride_figures(dir.path(), &["A".to_owned()], &[]).unwrap();
+        let table = Table::read_csv(&path).unwrap();
+        write_stride_figures(dir.path(), &[("A", &table)], &[]).unwrap();
         assert!(!dir.path().join("stride_A.gif").exists());
     }
 

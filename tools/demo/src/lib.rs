@@ -252,17 +252,29 @@ pub struct Analysis {
     pub adapted_cycles: BTreeMap<String, GaitCycle>,
     /// The normative speed group the report compares with.
     pub group: legsim_gait::normative::SpeedGroup,
+    /// The results of the runs the OpenSim files and the stride animations show
+    /// ([`Analysis::animated`]), as their CSVs hold them.
+    tables: BTreeMap<String, Table>,
 }
 
 /// Simulates the runs (with [`Results::Simulate`]), then analyses them and tests the findings.
 /// Writes the results CSVs only.
 pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
     prepare(options)?;
-    let records = match &options.results {
-        Results::Simulate { ssp, .. } => simulate::run_sets(ssp, options)?,
-        Results::Existing => BTreeMap::new(),
+    let (records, tables) = match &options.results {
+        Results::Simulate { ssp, .. } => {
+            let simulated = simulate::run_sets(ssp, options)?;
+            let mut records = BTreeMap::new();
+            let mut tables = BTreeMap::new();
+            for (name, run) in simulated {
+                records.insert(name.clone(), run.record);
+                tables.insert(name, run.table);
+            }
+            (records, tables)
+        }
+        Results::Existing => (BTreeMap::new(), read_results(options)?),
     };
-    let runs = analyse_runs(options, &records)?;
+    let runs = analyse_runs(options, &records, tables)?;
     // Each cycle's summary with its run's report on the plant; `run` names the run of a key
     // (the adapted cycles are keyed by their set or variant, their runs `<key>_adapted`).
     let summarise = |cycles: &BTreeMap<String, GaitCycle>, run: fn(&str) -> String| -> Summaries {
@@ -317,7 +329,25 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
         cycles: runs.cycles,
         adapted_cycles: runs.adapted_cycles,
         group: report::normative_group(&options.params),
+        tables: runs.tables,
     })
+}
+
+/// The existing results files of the runs (`--from-csv`), read in parallel (each tens of MB
+/// with the neuromuscular subject); a variant's or adapted run's missing file is skipped.
+fn read_results(options: &DemoOptions) -> Result<BTreeMap<String, Table>> {
+    use rayon::prelude::*;
+    let mut present = Vec::new();
+    for run in simulate::runs(options)? {
+        let path = results_path(&options.out, &run.name);
+        if run.extra.is_empty() || path.is_file() {
+            present.push((run.name, path));
+        }
+    }
+    present
+        .into_par_iter()
+        .map(|(name, path)| Ok((name, Table::read_csv(&path)?)))
+        .collect()
 }
 
 impl Analysis {
@@ -432,9 +462,13 @@ impl Analysis {
         }
         // Independent: the OpenSim files beside the animations.
         let animated = self.animated();
+        let tables: Vec<(&str, &Table)> = animated
+            .iter()
+            .filter_map(|name| Some((name.as_str(), self.tables.get(name)?)))
+            .collect();
         let (opensim, stride_figures) = rayon::join(
-            || export_opensim(options, animated.iter()),
-            || animate::write_stride_figures(out, &animated, &options.params),
+            || export_opensim(options, &tables),
+            || animate::write_stride_figures(out, &tables, &options.params),
         );
         let (opensim, stride_figures) = (opensim?, stride_figures?);
         Ok(Written {
@@ -504,29 +538,25 @@ impl Written {
 /// Each set's run as OpenSim files in `OUT/opensim/` ([`opensim`]): the model with the
 /// protocol's body, its motion and ground reaction; `None` (with a warning) if a results file
 /// lacks the plant's pose outputs.
-fn export_opensim<'a>(
-    options: &DemoOptions,
-    sets: impl Iterator<Item = &'a String>,
-) -> Result<Option<PathBuf>> {
+fn export_opensim(options: &DemoOptions, runs: &[(&str, &Table)]) -> Result<Option<PathBuf>> {
     let params = simulate::plant_config(&options.params);
     let dir = options.out.join("opensim");
-    let sets: Vec<&String> = sets.collect();
-    for set in &sets {
-        let results = results_path(&options.out, set);
-        if let Some(column) = opensim::missing_output(&results, &params)? {
+    for (run, table) in runs {
+        if let Some(column) = opensim::missing_output(table.names(), &params)? {
             eprintln!(
                 "legsim demo: warning: no OpenSim export: {} has no column `{column}`",
-                results.display()
+                results_path(&options.out, run).display()
             );
             return Ok(None);
         }
     }
     {
         use rayon::prelude::*;
-        sets.par_iter().try_for_each(|set| {
-            opensim::export_run(&results_path(&options.out, set), &params, &dir, set)
+        runs.par_iter().try_for_each(|(run, table)| {
+            let source = results_path(&options.out, run);
+            opensim::export_table(table, &source, &params, &dir, run)
                 .map(|_| ())
-                .with_context(|| format!("OpenSim export of set {set}"))
+                .with_context(|| format!("OpenSim export of set {run}"))
         })?;
     }
     Ok(Some(dir))
@@ -543,6 +573,8 @@ struct Runs {
     walks: BTreeMap<String, subject::Walk>,
     phase_rms: BTreeMap<String, f64>,
     reports: BTreeMap<String, legsim_gait::report::PlantReport>,
+    /// The sets' tables, first exposure and adapted, that completed their walk.
+    tables: BTreeMap<String, Table>,
 }
 
 /// The sets, the adapted sets, then the variants ([`beyond`]); with [`Results::Existing`] the
@@ -551,6 +583,7 @@ struct Runs {
 fn analyse_runs(
     options: &DemoOptions,
     records: &BTreeMap<String, simulate::RunRecord>,
+    mut tables: BTreeMap<String, Table>,
 ) -> Result<Runs> {
     let mut runs = Runs {
         cycles: BTreeMap::new(),
@@ -560,27 +593,15 @@ fn analyse_runs(
         walks: BTreeMap::new(),
         phase_rms: BTreeMap::new(),
         reports: BTreeMap::new(),
+        tables: BTreeMap::new(),
     };
     let group = report::normative_group(&options.params);
-    let mut analysed = Vec::new();
     for run in simulate::runs(options)? {
-        let path = results_path(&options.out, &run.name);
-        if !run.extra.is_empty() && !options.simulated() && !path.is_file() {
+        let Some(table) = tables.remove(&run.name) else {
             continue;
-        }
-        analysed.push((run, path));
-    }
-    // Read in parallel (each file tens of MB with the neuromuscular subject), analysed in order.
-    let tables: Vec<Result<Table>> = {
-        use rayon::prelude::*;
-        analysed
-            .par_iter()
-            .map(|(_, path)| Table::read_csv(path))
-            .collect()
-    };
-    for ((run, path), table) in analysed.into_iter().zip(tables) {
+        };
+        let path = results_path(&options.out, &run.name);
         let name = run.name.clone();
-        let table = table?;
         let phase_rms = beyond::phase_rms(&table, options.average_last);
         let walk = subject::Walk::of(&table, records.get(&name), phase_rms)?;
         let (strides, ended) = (walk.strides_complete, walk.ended());
@@ -617,9 +638,12 @@ fn analyse_runs(
             (subject::Exposure::Adapted, Some(v)) => {
                 runs.adapted_variant_cycles.insert(v.to_owned(), cycle)
             }
-            (_, None) => runs.cycles.insert(name, cycle),
-            (_, Some(_)) => runs.variant_cycles.insert(name, cycle),
+            (_, None) => runs.cycles.insert(name.clone(), cycle),
+            (_, Some(_)) => runs.variant_cycles.insert(name.clone(), cycle),
         };
+        if run.variant.is_none() {
+            runs.tables.insert(name, table);
+        }
     }
     Ok(runs)
 }

@@ -118,13 +118,23 @@ impl Written {
 /// which the plant's configure the model (the subject, body mass and height, segment
 /// overrides).
 pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> Result<Written> {
-    let table = Table::read_csv(results)?;
-    let instance = plant_instance(&table)
+    export_table(&Table::read_csv(results)?, results, params, dir, stem)
+}
+
+/// [`export_run`] of the results `table` read from (or written to) `results`.
+pub fn export_table(
+    table: &Table,
+    results: &Path,
+    params: &[String],
+    dir: &Path,
+    stem: &str,
+) -> Result<Written> {
+    let instance = plant_instance(table)
         .with_context(|| format!("{}: no plant outputs to export", results.display()))?;
     let exported = Exported::of(&instance, params)?;
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let written = Written::in_dir(dir, stem);
-    let columns = read_columns(&table, &instance, exported.columns(), results)?;
+    let columns = read_columns(table, &instance, exported.columns(), results)?;
     let loads_name = written
         .loads
         .file_name()
@@ -153,15 +163,12 @@ pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> 
     Ok(written)
 }
 
-/// The first plant output the export of a run with `params` needs that the results file
-/// `results` lacks (its header read only), `None` if it has them all: the demo skips the export
+/// The first plant output the export of a run with `params` needs that a results table with
+/// the columns `header` lacks, `None` if it has them all: the demo skips the export
 /// of results without them (a foreign or older CSV with `--from-csv`), as it skips their
 /// animations.
-pub fn missing_output(results: &Path, params: &[String]) -> Result<Option<String>> {
-    let mut reader = csv::Reader::from_path(results)
-        .with_context(|| format!("cannot open {}", results.display()))?;
-    let header: Vec<String> = reader.headers()?.iter().map(str::to_owned).collect();
-    let Some(instance) = plant_instances(&header).next() else {
+pub fn missing_output(header: &[String], params: &[String]) -> Result<Option<String>> {
+    let Some(instance) = plant_instances(header).next() else {
         return Ok(Some("INSTANCE.socket_compression".into()));
     };
     Ok(Exported::of(instance, params)?
@@ -366,7 +373,7 @@ mod tests {
         let csv = dir.path().join("results.csv");
         std::fs::write(&csv, text).unwrap();
         let params = ["plant.subject=2".to_owned()];
-        assert_eq!(missing_output(&csv, &params).unwrap(), None);
+        assert_eq!(missing_output(&header(&csv), &params).unwrap(), None);
         let w = export_run(&csv, &params, dir.path(), "A").unwrap();
         let motion = Storage::parse(&std::fs::read_to_string(&w.motion).unwrap()).unwrap();
         assert!((motion.column("pelvis_tilt").unwrap()[0] + 0.15f64.to_degrees()).abs() < 1e-9);
@@ -380,19 +387,26 @@ mod tests {
         // Without the whole body's outputs (a prescribed-limb file) the export says which.
         let limb = results_csv(dir.path());
         assert_eq!(
-            missing_output(&limb, &params).unwrap().as_deref(),
+            missing_output(&header(&limb), &params).unwrap().as_deref(),
             Some("plant.trunk_pitch")
         );
+    }
+
+    fn header(results: &Path) -> Vec<String> {
+        Table::read_csv(results).unwrap().names().to_vec()
     }
 
     #[test]
     fn a_results_file_without_the_pose_is_found_from_its_header() {
         let dir = tempfile::tempdir().unwrap();
-        assert_eq!(missing_output(&results_csv(dir.path()), &[]).unwrap(), None);
+        assert_eq!(
+            missing_output(&header(&results_csv(dir.path())), &[]).unwrap(),
+            None
+        );
         let path = dir.path().join("other.csv");
         std::fs::write(&path, "time,plant.socket_compression,plant.hip_x\n0,0,0\n").unwrap();
         assert_eq!(
-            missing_output(&path, &[]).unwrap().as_deref(),
+            missing_output(&header(&path), &[]).unwrap().as_deref(),
             Some("plant.hip_height")
         );
     }

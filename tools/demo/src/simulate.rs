@@ -9,6 +9,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result, bail};
 use legsim_cosim::{Coupling, RunOptions};
+use legsim_gait::Table;
 use serde::Serialize;
 
 use super::beyond::variants_of;
@@ -100,9 +101,12 @@ pub struct RunRecord {
     pub exposure: Exposure,
     /// The plant's subject code.
     pub subject: i64,
-    /// The warm-up's measured stride (s; the neuromuscular subject only): `None` when the
-    /// warm-up completed no stride past its settling strides.
+    /// The warm-up's stride (s; the neuromuscular subject only; walked or on record, as
+    /// `stride_from` says): `None` when the warm-up completed no stride past its settling
+    /// strides.
     pub warm_up_stride_s: Option<f64>,
+    /// Where the stride period came from.
+    pub stride_from: StrideSource,
     /// The stride period of the run's controller and the plant's first estimate (s).
     pub stride_period_s: f64,
     /// Simulated time the run was planned for (s).
@@ -111,8 +115,33 @@ pub struct RunRecord {
     pub ended_at_s: Option<f64>,
 }
 
-/// Runs every run of `options` from the package `ssp` into `options.out`; each run's record.
-pub fn run_sets(ssp: &Path, options: &DemoOptions) -> Result<BTreeMap<String, RunRecord>> {
+/// Where a run's stride period came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StrideSource {
+    /// The paper's 1.3 s (the prescribed subjects).
+    Paper,
+    /// Measured by the run's own warm-up walk.
+    WarmUp,
+    /// The stride the same warm-up measured when the adapted gains were committed
+    /// (`prosthesis_plant::amputee::ADAPTED_STRIDES`, which treadmill.ssp's sets carry):
+    /// read with the gains for a set's adapted run on the demo's own package without
+    /// `--param`, where the warm-up would give it back to the bit
+    /// (tests/python/test_master_crosscheck.py walks it with `legsim run`).
+    AdaptedRecord,
+}
+
+/// One run simulated: how, and its rows.
+pub struct Simulated {
+    /// How it was synchronised and how it ended.
+    pub record: RunRecord,
+    /// Its results table, as `results_<run>.csv` holds it.
+    pub table: Table,
+}
+
+/// Runs every run of `options` from the package `ssp` into `options.out`; each run's record and
+/// table.
+pub fn run_sets(ssp: &Path, options: &DemoOptions) -> Result<BTreeMap<String, Simulated>> {
     let runs = runs(options)?;
     let package = legsim_cosim::Package::open(ssp)?;
     // The runs are independent co-simulations (each its own FMU instances), run on a thread
@@ -126,10 +155,10 @@ pub fn run_sets(ssp: &Path, options: &DemoOptions) -> Result<BTreeMap<String, Ru
             .into_iter()
             .zip(&runs)
             .map(|(handle, run)| {
-                let record = handle
+                let simulated = handle
                     .join()
                     .unwrap_or_else(|_| bail!("a simulation thread panicked"))?;
-                Ok((run.name.clone(), record))
+                Ok((run.name.clone(), simulated))
             })
             .collect()
     })
@@ -221,14 +250,37 @@ fn warm_up(
         &run.extra,
         &options.params,
     );
-    let mut csv = Vec::new();
-    let walked = legsim_cosim::run(package, &warm, &mut csv)
+    let (walked, rows) = legsim_cosim::run_recorded(package, &warm, std::io::sink())
         .with_context(|| format!("warm-up walk of {}", run.name))?;
     // A warm-up the subject did not finish says nothing about its stride.
     if walked.ended.is_some() {
         return Ok(None);
     }
-    subject::warm_up_stride(&legsim_gait::Table::from_csv(csv.as_slice())?)
+    subject::warm_up_stride(&table_of(rows)?)
+}
+
+/// The stride a run's warm-up would measure, when it is on record: a set's adapted run on the
+/// demo's own package and protocol (no `--param`, which could change the walk).
+fn recorded_stride(run: &Run, options: &DemoOptions) -> Option<f64> {
+    let own_package = matches!(
+        options.results,
+        crate::Results::Simulate { packed: true, .. }
+    );
+    let on_record = run.exposure == Exposure::Adapted
+        && run.variant.is_none()
+        && options.params.is_empty()
+        && own_package;
+    on_record
+        .then(|| prosthesis_plant::amputee::adapted_stride(&run.set))
+        .flatten()
+}
+
+/// The master's recorded rows as a results table.
+fn table_of(rows: legsim_cosim::Recorded) -> Result<Table> {
+    if let Some(column) = rows.text_column {
+        bail!("column {column} holds text, not numbers");
+    }
+    Table::from_columns(rows.names.into_iter().zip(rows.columns).collect())
 }
 
 /// One run into its results CSV: the warm-up, then the recorded walk.
@@ -236,15 +288,20 @@ fn simulate(
     package: &legsim_cosim::Package,
     run: &Run,
     options: &DemoOptions,
-) -> Result<RunRecord> {
+) -> Result<Simulated> {
     let (strides, out) = (options.strides, &options.out);
     let name = &run.name;
     let code = subject::subject_code(&options.params)?;
-    let (warm_up_stride, stride_period) = if code == subject::NEUROMUSCULAR {
-        let measured = warm_up(package, run, options)?;
-        (measured, measured.unwrap_or(subject::OWN_STRIDE))
+    let (stride_from, warm_up_stride) = if code != subject::NEUROMUSCULAR {
+        (StrideSource::Paper, None)
+    } else if let Some(stride) = recorded_stride(run, options) {
+        (StrideSource::AdaptedRecord, Some(stride))
     } else {
-        (None, STRIDE_PERIOD)
+        (StrideSource::WarmUp, warm_up(package, run, options)?)
+    };
+    let stride_period = match stride_from {
+        StrideSource::Paper => STRIDE_PERIOD,
+        _ => warm_up_stride.unwrap_or(subject::OWN_STRIDE),
     };
     let csv = results_path(out, name);
     let with = if run.extra.is_empty() {
@@ -268,7 +325,7 @@ fn simulate(
     );
     // Through a temporary file: a failed run leaves an earlier results CSV as it was (the
     // error says where the rows so far are).
-    let summary = legsim_cosim::run_to_output(package, &options_of_run, &csv)
+    let (summary, rows) = legsim_cosim::run_to_output_recorded(package, &options_of_run, &csv)
         .with_context(|| format!("co-simulation of {name}"))?;
     let ended = summary.ended.as_ref().map(|e| e.time);
     match ended {
@@ -282,14 +339,17 @@ fn simulate(
             summary.rows, summary.start_time, summary.stop_time
         ),
     }
-    Ok(RunRecord {
+    let record = RunRecord {
         exposure: run.exposure,
         subject: code,
         warm_up_stride_s: warm_up_stride,
+        stride_from,
         stride_period_s: stride_period,
         planned_s: options_of_run.stop_time.unwrap_or_default(),
         ended_at_s: ended,
-    })
+    };
+    let table = table_of(rows).with_context(|| format!("results of {name}"))?;
+    Ok(Simulated { record, table })
 }
 
 #[cfg(test)]
@@ -336,6 +396,42 @@ mod tests {
         let prescribed = run_options("A", 20, 1.3, &[], &["plant.subject=0".to_owned()]);
         assert!(has(&prescribed, "plant.max_substep=0.0002"));
         assert!(!has(&prescribed, "plant.subject=2"));
+    }
+
+    #[test]
+    fn only_a_sets_adapted_run_on_the_demos_own_package_reads_its_stride() {
+        let mut options = DemoOptions::paper("out".into());
+        options.paper_only = true;
+        let all = runs(&options).unwrap();
+        let stride = |options: &DemoOptions, name: &str| {
+            let run = all.iter().find(|r| r.name == name).unwrap();
+            recorded_stride(run, options)
+        };
+        assert_eq!(
+            stride(&options, "B_adapted"),
+            prosthesis_plant::amputee::adapted_stride("B")
+        );
+        assert!(stride(&options, "B_adapted").is_some());
+        // First exposure walks its warm-up; so does any run with a --param, which could change
+        // the walk, and any run of a package the demo did not pack (`--ssp`).
+        assert_eq!(stride(&options, "B"), None);
+        let mut with_param = options.clone();
+        with_param.params = vec!["plant.belt_speed=0.8".into()];
+        assert_eq!(stride(&with_param, "B_adapted"), None);
+        let mut given = options.clone();
+        given.results = crate::Results::Simulate {
+            ssp: "partner.ssp".into(),
+            packed: false,
+        };
+        assert_eq!(stride(&given, "B_adapted"), None);
+        // A variant's adapted subject has no stride on record.
+        options.paper_only = false;
+        let variant = runs(&options)
+            .unwrap()
+            .into_iter()
+            .find(|r| r.exposure == Exposure::Adapted && r.variant.is_some())
+            .unwrap();
+        assert_eq!(recorded_stride(&variant, &options), None);
     }
 
     #[test]

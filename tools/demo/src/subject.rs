@@ -15,7 +15,10 @@
 //!   `gait_phase` wraps) is then the run's `stride_period`, for the controller and the plant's
 //!   first estimate (`legsim_subject::walk::synchronised_stride`, the rule the adapted gains
 //!   were searched under). A warm-up the subject fell in, or without such a stride, keeps
-//!   [`OWN_STRIDE`].
+//!   [`OWN_STRIDE`]. A set's adapted subject on the demo's own package and protocol (no
+//!   `--param`) reads the stride that warm-up gave when its gains were committed
+//!   (`prosthesis_plant::amputee::ADAPTED_STRIDES`, which `legsim run` walks back to the bit in
+//!   tests/python/test_master_crosscheck.py), as it reads its gains.
 //! - **Numerics**: the body's substep is [`SUBSTEP`], the one every committed gains file was
 //!   found with (their provenance), so that a run is the walk the gains were scored on.
 //!
@@ -26,6 +29,8 @@
 
 use anyhow::{Result, bail};
 use legsim_gait::{Columns, Table};
+
+use crate::simulate::{RunRecord, StrideSource};
 use neuromuscular_subject::reflex::Gains;
 
 /// The plant's code of the neuromuscular amputee (`plant.subject`).
@@ -110,8 +115,10 @@ pub fn warm_up_stride(table: &Table) -> Result<Option<f64>> {
 pub const SYNCHRONISATION: &str = "neuromuscular subject: a warm-up walk of 6 strides with the \
     controller's and the plant's stride_period at 1.58 s (the subject's stride with the ideal \
     ankle); the mean of its complete strides after the first 2 (prosthetic heel strike to heel \
-    strike) is the run's stride_period, 1.58 s kept when the subject fell in the warm-up or it has none; the prescribed subjects \
-    keep the paper's 1.3 s";
+    strike) is the run's stride_period, 1.58 s kept when the subject fell in the warm-up or it has \
+    none; a set's adapted run on the demo's own package without --param reads the stride that \
+    warm-up gave when its gains were committed (walks.*.stride_from = adapted-record); the \
+    prescribed subjects keep the paper's 1.3 s";
 
 /// How one run walked.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -171,6 +178,18 @@ pub fn walk_table(walks: &std::collections::BTreeMap<String, Walk>) -> String {
     let opt = |v: Option<f64>, digits: usize| {
         v.map_or_else(|| "-".to_owned(), |v| format!("{v:.digits$}"))
     };
+    let warm_up = |r: Option<&RunRecord>| {
+        let stride = opt(r.and_then(|r| r.warm_up_stride_s), 3);
+        match r.map(|r| r.stride_from) {
+            Some(StrideSource::AdaptedRecord) => format!("{stride}*"),
+            _ => stride,
+        }
+    };
+    let on_record = walks.values().any(|w| {
+        w.record
+            .as_ref()
+            .is_some_and(|r| r.stride_from == StrideSource::AdaptedRecord)
+    });
     for (name, w) in walks {
         let r = w.record.as_ref();
         let exposure = r.map_or("-", |r| match r.exposure {
@@ -188,11 +207,17 @@ pub fn walk_table(walks: &std::collections::BTreeMap<String, Walk>) -> String {
             out,
             "{name:<13} {exposure:<15} {:>17}  {:>11}  {:>7}  {:>15}  {ended:>12}  {:>9}  {:>9}",
             opt(r.map(|r| r.stride_period_s), 3),
-            opt(r.and_then(|r| r.warm_up_stride_s), 3),
+            warm_up(r),
             w.strides_complete,
             opt(w.mean_stride_s, 3),
             opt(w.drift_m, 2),
             opt(w.phase_rms, 3),
+        );
+    }
+    if on_record {
+        out.push_str(
+            "* the adapted subject's stride on record with its gains (the same warm-up, walked \
+             when they were committed; with a --param the run walks it again)\n",
         );
     }
     out

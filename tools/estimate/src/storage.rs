@@ -206,8 +206,13 @@ impl Storage {
         let _ = writeln!(out, "endheader");
         let _ = writeln!(out, "{}", self.labels.join("\t"));
         for row in &self.rows {
-            let cells: Vec<String> = row.iter().map(|v| format!("{v:.10e}")).collect();
-            let _ = writeln!(out, "{}", cells.join("\t"));
+            // Straight into the text: a String per cell and a join per row took a third of
+            // the time of the demo's exports.
+            for (i, v) in row.iter().enumerate() {
+                let tab = if i == 0 { "" } else { "\t" };
+                let _ = write!(out, "{tab}{v:.10e}");
+            }
+            out.push('\n');
         }
         out
     }
