@@ -102,10 +102,35 @@ fn release_dir() -> Result<PathBuf> {
     Ok(target.join("release"))
 }
 
-/// The workspace root, where cargo builds the binaries (this crate lives in `<root>/package`).
-pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+/// The source tree cargo builds the binaries in, found at run time (no build machine's path is
+/// compiled in): the workspace whose target directory holds the running executable
+/// (`<root>/target/<profile>/legsim`), else the working directory or the nearest one above it
+/// that is the workspace (it has `Cargo.toml` and `package/Cargo.toml`).
+pub fn workspace_root() -> Result<PathBuf> {
+    let is_root = |dir: &Path| dir.join("Cargo.toml").is_file() && dir.join(MARKER).is_file();
+    let from_exe = release_dir()
+        .ok()
+        .and_then(|release| Some(release.parent()?.parent()?.to_path_buf()));
+    let cwd = std::env::current_dir().ok();
+    let candidates = from_exe.into_iter().chain(
+        cwd.iter()
+            .flat_map(|d| d.ancestors().map(Path::to_path_buf)),
+    );
+    for dir in candidates {
+        if is_root(&dir) {
+            return Ok(dir);
+        }
+    }
+    bail!(
+        "cannot find legsim's source tree to build the FMU binaries in: neither above this \
+         executable's target directory nor at or above the working directory (a directory with \
+         Cargo.toml and {MARKER}); run from the checkout, or pass a packaged system (legsim demo \
+         --ssp FILE, or a legsim made by `legsim fmu --bundle`)"
+    )
 }
+
+/// A file only legsim's workspace has, relative to its root: this crate's manifest.
+const MARKER: &str = "package/Cargo.toml";
 
 /// Builds the cargo `packages` (release, with the cargo `features`) into `target_dir` as
 /// `build` says: nothing for the prebuilt variants.
@@ -119,7 +144,7 @@ pub fn build_binaries(
         return Ok(());
     }
     let zig_target = build.zig_target();
-    let mut cmd = cargo_command(zig_target);
+    let mut cmd = cargo_command(zig_target)?;
     cmd.args(["--release", "--target-dir"]).arg(target_dir);
     for package in packages {
         cmd.args(["-p", package]);
@@ -143,10 +168,10 @@ pub fn build_binaries(
 }
 
 /// `cargo build` in the workspace root, or `cargo zigbuild --target <zig_target>`.
-fn cargo_command(zig_target: Option<&str>) -> Command {
+fn cargo_command(zig_target: Option<&str>) -> Result<Command> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(workspace_root());
+    cmd.current_dir(workspace_root()?);
     match zig_target {
         None => {
             cmd.arg("build");
@@ -156,14 +181,31 @@ fn cargo_command(zig_target: Option<&str>) -> Command {
             zig_from_venv(&mut cmd);
         }
     }
-    cmd
+    Ok(cmd)
 }
 
 /// cargo-zigbuild runs zig as `python3 -m ziglang` when zig is not on PATH: point it at the
 /// workspace venv when that has one (and the user has not chosen a python).
 pub(crate) fn zig_from_venv(cmd: &mut Command) {
-    let venv_python = workspace_root().join(".venv/bin/python");
+    let Ok(root) = workspace_root() else {
+        return;
+    };
+    let venv_python = root.join(".venv/bin/python");
     if std::env::var_os("CARGO_ZIGBUILD_PYTHON_PATH").is_none() && venv_python.is_file() {
         cmd.env("CARGO_ZIGBUILD_PYTHON_PATH", venv_python);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_source_tree_is_found_from_the_executable() {
+        // The test binary is <root>/target/debug/deps/...: its target directory's parent.
+        let root = workspace_root().unwrap().canonicalize().unwrap();
+        let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        assert_eq!(root, manifest.canonicalize().unwrap());
+        assert!(root.join(MARKER).is_file());
     }
 }

@@ -110,7 +110,7 @@ impl CrossToolchain {
         features: &[String],
         extra: &[String],
     ) -> Result<()> {
-        let mut cmd = self.command(target, command);
+        let mut cmd = self.command(target, command)?;
         if command == CargoCommand::Test {
             let Some(runner) = runner(target) else {
                 bail!(
@@ -149,7 +149,7 @@ impl CrossToolchain {
 
     /// The cargo (or cargo-zigbuild) command of `target`, in the workspace root, with the
     /// environment of the cross builds.
-    fn command(&self, target: Target, command: CargoCommand) -> Command {
+    fn command(&self, target: Target, command: CargoCommand) -> Result<Command> {
         let mut cmd = match target {
             Target::X86_64Windows => {
                 let mut cmd = Command::new(&self.cargo);
@@ -170,7 +170,7 @@ impl CrossToolchain {
                 cmd
             }
         };
-        cmd.current_dir(workspace_root())
+        cmd.current_dir(workspace_root()?)
             .env("RUSTC", &self.rustc)
             // The doctests of `cargo test` compile with rustdoc: the cross rustc's own.
             .env("RUSTDOC", self.rustc.with_file_name("rustdoc"))
@@ -195,7 +195,7 @@ impl CrossToolchain {
                 "-Zdefault-visibility=hidden -Clink-arg=-Wl,-dead_strip_dylibs",
             );
         }
-        cmd
+        Ok(cmd)
     }
 
     /// Joins the thin macOS libraries `slices` into the universal binary `out` with lipo.
@@ -407,7 +407,9 @@ mod tests {
             "aarch64-unknown-linux-gnu.2.17"
         );
         assert_eq!(zig_target(Target::X86_64Darwin), "x86_64-apple-darwin");
-        let cmd = CrossToolchain::default().command(Target::X86_64Darwin, CargoCommand::Build);
+        let cmd = CrossToolchain::default()
+            .command(Target::X86_64Darwin, CargoCommand::Build)
+            .unwrap();
         let env: Vec<_> = cmd.get_envs().collect();
         assert!(
             env.iter()

@@ -10,7 +10,7 @@
 //! Linux), dates the release ([`spec::generation_date`], `SOURCE_DATE_EPOCH` for reproducible
 //! builds), records the compilers in `generationTool` and writes one archive per
 //! [`spec::FmuSpec`]. The project's own two FMUs are specified in
-//! `legsim_demo::shipped`; this crate knows no particular model.
+//! `legsim_shipped::fmus`; this crate knows no particular model.
 //!
 //! Below them are the zip writer ([`archive::write_zip`], also the SSP writer's in
 //! `legsim_cosim`) and the result file written through a temporary file and a rename

@@ -98,6 +98,17 @@ impl Platform {
         Platform::Aarch64Linux,
     ];
 
+    /// The platform this program runs on, if it is one of [`Platform::ALL`].
+    pub fn host() -> Option<Platform> {
+        match (std::env::consts::OS, std::env::consts::ARCH) {
+            ("linux", "x86_64") => Some(Platform::Linux64),
+            ("windows", "x86_64") => Some(Platform::Win64),
+            ("macos", "x86_64" | "aarch64") => Some(Platform::Darwin64),
+            ("linux", "aarch64") => Some(Platform::Aarch64Linux),
+            _ => None,
+        }
+    }
+
     /// The name `--platforms` takes.
     pub fn name(self) -> &'static str {
         match self {

@@ -348,7 +348,9 @@ def main():
         cfg.device_seconds = 2.0
     else:
         cfg.rounds, cfg.legsim_steps, cfg.fmpy_steps, cfg.libcosim_steps = 5, 1_000_000, 100_000, 200_000
-        cfg.closed_rounds, cfg.closed_loop_stop, cfg.demo_rounds, cfg.qp_repeats = 3, 60.0, 3, 15
+        # 30 s: within treadmill.ssp's DefaultExperiment (32 s); its subject, adapted to B,
+        # steps off the belt at 44 s.
+        cfg.closed_rounds, cfg.closed_loop_stop, cfg.demo_rounds, cfg.qp_repeats = 3, 30.0, 3, 15
         cfg.device_seconds = 60.0
 
     trivial = pack_ssp(HERE / "trivial_loop",

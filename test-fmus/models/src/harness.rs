@@ -72,12 +72,11 @@ pub fn prescribed_limb() -> Vec<String> {
 }
 
 /// The treadmill system as an `.ssp`: [`packaged_treadmill`]`("LEGSIM_FMU_DIR")` when
-/// `tests/run` packaged it, else `examples/treadmill` with the paper's parameter sets and the
+/// `tests/run` packaged it, else the treadmill system with the paper's parameter sets and the
 /// FMUs of [`TestFmu::Controller`] and [`TestFmu::Plant`], packed once per process. Either way
 /// `ImpedanceController.fmu` and `ProsthesisPlant.fmu` lie beside it.
 #[cfg(feature = "treadmill")]
 pub fn treadmill_ssp() -> PathBuf {
-    use impedance_controller::Controller;
     static SSP: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     SSP.get_or_init(|| {
         if let Some(ssp) = packaged_treadmill("LEGSIM_FMU_DIR") {
@@ -86,34 +85,8 @@ pub fn treadmill_ssp() -> PathBuf {
         // Never removed: the files stay in use until the process ends.
         let dir = fresh_dir("treadmill");
         let fmus = [TestFmu::Controller.pack(&dir), TestFmu::Plant.pack(&dir)];
-        // As legsim_demo::pack::treadmill_sets (which this crate's users sit under).
-        let mut sets: Vec<_> = impedance_controller::paper_sets()
-            .iter()
-            .map(|s| {
-                let mut values = s.values.clone();
-                let tuned = s.name.strip_suffix("_tuned");
-                if let Some(stride) = tuned.and_then(prosthesis_plant::amputee::adapted_stride) {
-                    values.push(("stride_period".to_owned(), stride));
-                }
-                let params = legsim_cosim::parameters_for::<Controller>(&values).unwrap();
-                legsim_cosim::SetFile::new(s.name.clone(), params)
-            })
-            .collect();
-        for set in ["A", "B", "C", "D"] {
-            let values = prosthesis_plant::amputee::adapted_subject_values(set).unwrap();
-            let params = legsim_cosim::parameters_for::<prosthesis_plant::Plant>(&values).unwrap();
-            sets.push(
-                legsim_cosim::SetFile::new(format!("{set}_tuned"), params).in_folder("subject"),
-            );
-        }
         let ssp = dir.join("treadmill.ssp");
-        legsim_cosim::pack_with_sets(
-            &workspace_root().join("examples/treadmill"),
-            &sets,
-            &fmus,
-            &ssp,
-        )
-        .unwrap();
+        legsim_shipped::treadmill::pack_embedded(&fmus, &ssp).unwrap();
         ssp
     })
     .clone()

@@ -232,10 +232,7 @@ pub fn plant_config(user: &[String]) -> Vec<String> {
     params
 }
 
-/// The `.ssv` parameter set of a tuned set in the treadmill system.
-pub fn parameter_set_name(set: &str) -> String {
-    format!("{set}_tuned")
-}
+pub use legsim_shipped::treadmill::parameter_set_name;
 
 /// The synchronising warm-up ([`subject`]) in memory: the run's stride period.
 fn warm_up(

@@ -1,13 +1,14 @@
 //! `legsim demo`: the paper's treadmill experiment in co-simulation (crate `legsim-demo`). The
-//! command packs the treadmill system with the FMUs (as `legsim fmu` does), or takes a packaged
-//! one (`--ssp`: no cargo, no source tree), hands its options to the library and prints what it
-//! reports.
+//! command runs a packaged treadmill system (`--ssp`, or the one inside a bundled executable:
+//! no cargo, no source tree) or packs one with the FMUs built from the source tree (as `legsim
+//! fmu` does), hands its options to the library and prints what it reports.
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
-use legsim_demo::{DemoOptions, Results, pack};
+use anyhow::{Context, Result};
+use legsim_demo::{DemoOptions, Results};
 use legsim_package::Build;
+use legsim_shipped::{bundle, treadmill};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -35,7 +36,7 @@ pub struct Args {
     #[arg(long)]
     pub paper_only: bool,
     /// Directory of the treadmill system (SystemStructure.ssd, resources/SET_tuned.ssv);
-    /// default: examples/treadmill of the source tree.
+    /// default: examples/treadmill, built into legsim.
     #[arg(long, value_name = "DIR", conflicts_with = "ssp")]
     pub system: Option<PathBuf>,
     /// Run the experiment on this packaged system (the treadmill.ssp of `legsim fmu`, or any
@@ -78,21 +79,26 @@ impl Args {
 
 pub fn run(args: Args) -> Result<()> {
     let options = args.options();
-    match &options.results {
-        Results::Existing => {}
-        // The staged system is read while the demo writes into --out.
-        Results::Simulate { packed: true, .. } => {
-            let system = args.system.clone().unwrap_or_else(pack::treadmill_dir);
-            legsim_demo::paths(&options)
-                .input("--system", system)
-                .check()?;
-        }
-        // `--ssp` is among the demo's inputs (never one of its outputs).
-        Results::Simulate { packed: false, .. } => legsim_demo::paths(&options).check()?,
+    let mut paths = legsim_demo::paths(&options);
+    // A --system directory is read while the demo writes into --out; `--ssp` is among the
+    // demo's inputs already (never one of its outputs).
+    if let (Results::Simulate { packed: true, .. }, Some(system)) = (&options.results, &args.system)
+    {
+        paths.input("--system", system);
     }
+    paths.check()?;
     legsim_demo::prepare(&options)?;
     if let Results::Simulate { ssp, packed: true } = &options.results {
-        pack_treadmill(&args, ssp)?;
+        match bundled(&args)? {
+            Some(package) => {
+                eprintln!(
+                    "legsim demo: the treadmill.ssp inside this executable -> {}",
+                    ssp.display()
+                );
+                legsim_cosim::output::write_atomic(ssp, &package)?;
+            }
+            None => pack_treadmill(&args, ssp)?,
+        }
     }
     let analysis = legsim_demo::analyse(&options)?;
     print!("{}", analysis.tables());
@@ -101,10 +107,18 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
+/// The package inside this executable (`legsim fmu --bundle`), which the demo runs unless it
+/// is told to pack one (`--system`, `--no-build`).
+fn bundled(args: &Args) -> Result<Option<Vec<u8>>> {
+    if args.system.is_some() || args.no_build {
+        return Ok(None);
+    }
+    bundle::own_package().context("reading the package bundled with legsim")
+}
+
 /// Packages the FMUs into `OUT/fmus` and packs them with the treadmill system (`--system`,
-/// default that of the source tree) and the paper's parameter sets into `ssp`.
+/// default the one built in) and the paper's parameter sets into `ssp`.
 fn pack_treadmill(args: &Args, ssp: &Path) -> Result<()> {
-    let system_dir = args.system.clone().unwrap_or_else(pack::treadmill_dir);
     let build = Build::from_flags(!args.no_build, false);
-    pack::pack_treadmill(&system_dir, &args.out.join("fmus"), build, ssp)
+    treadmill::pack_treadmill(args.system.as_deref(), &args.out.join("fmus"), build, ssp)
 }

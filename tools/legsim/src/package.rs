@@ -1,11 +1,14 @@
 //! `legsim fmu --out DIR`: build the FMU binaries (release) and package them as FMI 2.0
-//! archives, with `treadmill.ssp` next to them (crates `legsim-package` and `legsim-demo`).
+//! archives, with `treadmill.ssp` next to them (crates `legsim-package` and `legsim-shipped`).
 //!
 //! An archive holds `modelDescription.xml` at its root, `binaries/linux64/<id>.so` (the cdylib
 //! renamed) and `documentation/index.html`; the XML and the HTML are generated from the models'
 //! variable declarations, the very code compiled into the binaries ([`legsim_package`]).
 //! `treadmill.ssp` is the closed loop of `examples/treadmill` with both FMUs and the paper's
-//! eight parameter sets as `.ssv` files ([`legsim_demo::pack`]).
+//! eight parameter sets as `.ssv` files ([`legsim_shipped::treadmill`]; the system is built into
+//! legsim). `--bundle` also writes `legsim`: this executable with that treadmill.ssp inside
+//! ([`legsim_shipped::bundle`]), which `legsim demo` runs by default, so that one file is all a
+//! lab needs for the paper's experiment (no cargo, no source tree).
 //!
 //! `--fmi3` packages the FMI 3.0 Co-Simulation variants instead (the same cores through
 //! rust-fmi's fmi-export: cargo feature `export` of `impedance-controller-fmi3` and
@@ -22,10 +25,9 @@
 
 use std::path::PathBuf;
 
-use anyhow::Result;
-use legsim_demo::pack::{pack_with_paper_sets, treadmill_dir};
-use legsim_demo::shipped;
+use anyhow::{Context, Result, bail};
 use legsim_package::{Build, FmiVersion, Platform};
+use legsim_shipped::{bundle, fmus, treadmill};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -49,6 +51,11 @@ pub struct Args {
     /// has no name for ARM Linux, so its binary goes in FMI 3.0's `aarch64-linux`.
     #[arg(long, default_value = "linux64", value_parser = parse_platforms)]
     pub platforms: Platforms,
+    /// Also write OUT/legsim: this executable with OUT/treadmill.ssp inside, which its `legsim
+    /// demo` runs by default (no cargo, no source tree needed). The package must carry this
+    /// machine's platform.
+    #[arg(long)]
+    pub bundle: bool,
 }
 
 /// The platforms of `--platforms`, and whether they were given as `all`.
@@ -83,9 +90,8 @@ fn platforms_for(platforms: &Platforms, version: FmiVersion) -> Vec<Platform> {
 
 /// `legsim fmu`'s files under the output rule: `--out` a directory, the FMUs and the packed
 /// system in it, none of them the system directory the package is made from.
-fn fmu_paths(out: &std::path::Path) -> legsim_cosim::output::Paths {
+fn fmu_paths(out: &std::path::Path, bundle: bool) -> Result<legsim_cosim::output::Paths> {
     let mut paths = legsim_cosim::output::Paths::new();
-    paths.input("the treadmill system", treadmill_dir());
     paths.output_dir("--out", out);
     for name in [
         "ImpedanceController.fmu",
@@ -94,11 +100,17 @@ fn fmu_paths(out: &std::path::Path) -> legsim_cosim::output::Paths {
     ] {
         paths.output(format!("{name} in --out"), out.join(name));
     }
-    paths
+    if bundle {
+        // The bundle is made of this executable: it may not replace it.
+        let exe = std::env::current_exe().context("cannot locate the legsim executable")?;
+        paths.input("this executable", exe);
+        paths.output("legsim in --out", out.join("legsim"));
+    }
+    Ok(paths)
 }
 
 pub fn run(args: Args) -> Result<()> {
-    fmu_paths(&args.out).check()?;
+    fmu_paths(&args.out, args.bundle)?.check()?;
     let build = Build::from_flags(!args.no_build, args.portable);
     let version = if args.fmi3 {
         FmiVersion::Fmi3
@@ -106,10 +118,27 @@ pub fn run(args: Args) -> Result<()> {
         FmiVersion::Fmi2
     };
     let platforms = platforms_for(&args.platforms, version);
-    let paths = shipped::package_for(&args.out, version, build, &platforms)?;
+    if args.bundle {
+        match Platform::host() {
+            Some(host) if platforms.contains(&host) => {}
+            Some(host) => bail!(
+                "--bundle: the package would carry no {host} binaries, which this executable \
+                 needs (add {host} to --platforms)"
+            ),
+            None => bail!("--bundle: this machine is none of the platforms the FMUs are built for"),
+        }
+    }
+    let mut paths = fmus::package_for(&args.out, version, build, &platforms)?;
     let ssp = args.out.join("treadmill.ssp");
-    pack_with_paper_sets(&treadmill_dir(), &paths, &ssp)?;
-    for p in paths.iter().chain([&ssp]) {
+    treadmill::pack_embedded(&paths, &ssp)?;
+    paths.push(ssp.clone());
+    if args.bundle {
+        let exe = std::env::current_exe().context("cannot locate the legsim executable")?;
+        let bundled = args.out.join("legsim");
+        bundle::write_bundle(&exe, &ssp, &bundled)?;
+        paths.push(bundled);
+    }
+    for p in &paths {
         println!("{}", p.display());
     }
     Ok(())

@@ -1,8 +1,8 @@
 //! The FMUs the project ships: the impedance controller and the prosthesis plant, as FMI 2.0
 //! (`fmu-controller/fmu`, `fmu-plant/fmu`) or FMI 3.0 (`fmu-controller/fmi3`,
-//! `fmu-plant/fmi3`) archives of the same model cores, packed by `legsim-package`. They live
-//! here, with the experiment that uses them, so that the packaging crate (and the master above
-//! it) depend on no particular model.
+//! `fmu-plant/fmi3`) archives of the same model cores, packed by `legsim-package`. They are
+//! specified here, above the packaging crate, so that it (and the master above it) depends on
+//! no particular model.
 
 use std::path::{Path, PathBuf};
 
