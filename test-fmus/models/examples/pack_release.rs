@@ -1,7 +1,9 @@
-//! Packs the FirstOrder, Gain and Faulty test models from already built cdylibs (e.g. the
-//! release ones of `cargo build --release --workspace`) as `FirstOrder.fmu`, `Gain.fmu` and
-//! `Faulty.fmu`: the first two for the master-overhead benchmark (tools/bench), Faulty's
-//! description for the Windows panic test (tests/python/test_cross_platform.py).
+//! Packs the FirstOrder, Gain, Faulty and PartnerController test models from already built
+//! cdylibs (e.g. the release ones of `cargo build --release --workspace`) as `FirstOrder.fmu`,
+//! `Gain.fmu`, `Faulty.fmu` and `PartnerController.fmu`: the first two for the master-overhead
+//! benchmark (tools/bench), Faulty's description for the Windows panic test
+//! (tests/python/test_cross_platform.py), the partner's degrees for the connection
+//! transformations (tests/python/test_transformations.py).
 //!
 //! `cargo run --release -p legsim-test-models --example pack_release -- LIB_DIR OUT_DIR`
 
@@ -27,6 +29,10 @@ fn main() {
         (
             "liblegsim_test_fmu_faulty.so",
             legsim_test_models::harness::pack_fmu::<legsim_test_models::Faulty>,
+        ),
+        (
+            "liblegsim_test_fmu_partner_controller.so",
+            legsim_test_models::harness::pack_fmu::<legsim_test_models::PartnerController>,
         ),
     ] {
         let so = lib_dir.join(lib);

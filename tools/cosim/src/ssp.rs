@@ -111,6 +111,28 @@ impl std::fmt::Display for Endpoint {
 pub struct Connection {
     pub start: Endpoint,
     pub end: Endpoint,
+    /// The `ssc:LinearTransformation` the value passes through, if the connection has one.
+    pub linear: Option<LinearTransformation>,
+}
+
+/// `ssc:LinearTransformation` on a connection (SSP 1.0, SystemStructureCommon): the end connector
+/// gets `factor * x + offset` of the start connector's `x`, on Real connectors; what converts a
+/// plant's radians into a controller's degrees (`factor` 57.29577951308232).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearTransformation {
+    /// Default 1.
+    pub factor: f64,
+    /// Default 0.
+    pub offset: f64,
+}
+
+impl LinearTransformation {
+    /// `factor * x + offset`, rounded after the product and after the sum (no fused
+    /// multiply-add), as libcosim computes it.
+    #[inline]
+    pub fn apply(self, x: f64) -> f64 {
+        self.factor * x + self.offset
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -357,6 +379,56 @@ mod tests {
         assert_eq!(s.connections[0].end.to_string(), "b.u");
         assert_eq!(s.experiment.stop_time, Some(26.0));
         assert_eq!(s.experiment.base_step_size, Some(0.001));
+    }
+
+    /// One connection a -> b with `inner` inside it.
+    fn ssd_with_connection(inner: &str) -> String {
+        format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="{SSD_NAMESPACE}" xmlns:ssc="{SSC_NAMESPACE}" version="1.0" name="t">
+  <ssd:System name="s">
+    <ssd:Elements>
+      <ssd:Component name="a" source="resources/A.fmu"/><ssd:Component name="b" source="resources/B.fmu"/>
+    </ssd:Elements>
+    <ssd:Connections>
+      <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u">{inner}</ssd:Connection>
+    </ssd:Connections>
+  </ssd:System>
+</ssd:SystemStructureDescription>"#
+        )
+    }
+
+    #[test]
+    fn linear_transformations_are_read_with_their_defaults() {
+        let read = |inner: &str| parse_ssd(&ssd_with_connection(inner), Path::new("."));
+        let linear = |inner: &str| read(inner).unwrap().connections[0].linear;
+        assert_eq!(linear(""), None);
+        let degrees = r#"<ssc:LinearTransformation factor="57.29577951308232"/>"#;
+        let t = linear(degrees).unwrap();
+        assert_eq!((t.factor, t.offset), (57.29577951308232, 0.0));
+        assert_eq!(
+            t.apply(std::f64::consts::PI),
+            57.29577951308232 * std::f64::consts::PI
+        );
+        let kelvin = r#"<ssc:LinearTransformation offset="273.15"/>"#;
+        assert_eq!(linear(kelvin).unwrap().apply(20.0), 293.15);
+        for (inner, says) in [
+            (
+                r#"<ssc:LinearTransformation factor="NaN"/>"#,
+                r#"factor="NaN" is not a finite number"#,
+            ),
+            (
+                r#"<ssc:LinearTransformation offset="1e999"/>"#,
+                r#"offset="1e999" is not a finite number"#,
+            ),
+            (
+                "<ssc:BooleanMappingTransformation/>",
+                "ssc:BooleanMappingTransformation is not supported",
+            ),
+        ] {
+            let e = format!("{:#}", read(inner).unwrap_err());
+            assert!(e.contains(says) && e.contains("a.y -> b.u"), "{e}");
+        }
     }
 
     fn ssd_with_components(components: &[&str]) -> String {

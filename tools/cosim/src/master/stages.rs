@@ -8,7 +8,7 @@ use legsim_import::CallError;
 use super::Coupling;
 use super::buffers::{Buffers, Kind, Slot, kind_of};
 use super::members::{Member, member_index};
-use crate::ssp::SystemStructure;
+use crate::ssp::{LinearTransformation, SystemStructure};
 use legsim_import::component::Instance;
 
 /// One resolved connection: from a slot of the stage's reads of one instance to a slot of the
@@ -19,6 +19,8 @@ pub(super) struct Copy {
     pub(super) from_slot: Slot,
     pub(super) to: usize,
     pub(super) to_slot: Slot,
+    /// The connection's transformation (Real copies only).
+    pub(super) linear: Option<LinearTransformation>,
 }
 
 /// A set of connections executed together.
@@ -58,7 +60,11 @@ impl Stage {
             let src = &self.reads[c.from];
             let dst = &mut self.writes[c.to];
             match c.to_slot.kind {
-                Kind::Real => dst.real[c.to_slot.index] = src.real[c.from_slot.index],
+                Kind::Real => {
+                    let x = src.real[c.from_slot.index];
+                    // Untransformed values are copied as they are (bits, NaN payloads, -0.0).
+                    dst.real[c.to_slot.index] = c.linear.map_or(x, |l| l.apply(x));
+                }
                 Kind::Int => dst.int[c.to_slot.index] = src.int[c.from_slot.index],
                 Kind::Bool => dst.boolean[c.to_slot.index] = src.boolean[c.from_slot.index],
                 // In place: allocates only when a longer text than before arrives.
@@ -70,16 +76,18 @@ impl Stage {
 }
 
 /// A connection resolved to instance and variable indices.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Link {
     pub(super) from: usize,
     pub(super) output: usize,
     pub(super) to: usize,
     pub(super) input: usize,
+    pub(super) linear: Option<LinearTransformation>,
 }
 
 /// The element-to-element connections of `system`, checked: output to input, same type, one
-/// connection per input. Connections from system parameters are left to the assignments.
+/// connection per input, a transformation on Real connectors only. Connections from system
+/// parameters are left to the assignments.
 pub(super) fn resolve_links(system: &SystemStructure, members: &[Member]) -> Result<Vec<Link>> {
     let mut links = Vec::new();
     for c in &system.connections {
@@ -89,6 +97,13 @@ pub(super) fn resolve_links(system: &SystemStructure, members: &[Member]) -> Res
                 && system.system_connectors.iter().any(|s| {
                     s.name == c.start.connector && s.kind == crate::ssp::ConnectorKind::Parameter
                 });
+            if is_parameter && c.linear.is_some() {
+                bail!(
+                    "{}: a transformation on a connection from a system parameter is not \
+                     supported (give the parameter's value in the component's unit)",
+                    context()
+                );
+            }
             if is_parameter {
                 continue; // routed as a parameter before initialization
             }
@@ -122,11 +137,20 @@ pub(super) fn resolve_links(system: &SystemStructure, members: &[Member]) -> Res
         if links.iter().any(|l: &Link| l.to == to && l.input == input) {
             bail!("{}: {} already has a connection", context(), c.end);
         }
+        if c.linear.is_some() && kind_of(out_var)? != Kind::Real {
+            bail!(
+                "{}: ssc:LinearTransformation needs Real connectors; {} is {:?}",
+                context(),
+                c.start,
+                out_var.scalar_type
+            );
+        }
         links.push(Link {
             from,
             output,
             to,
             input,
+            linear: c.linear,
         });
     }
     Ok(links)
@@ -226,6 +250,7 @@ pub(super) fn build_stages(
             from_slot,
             to: link.to,
             to_slot,
+            linear: link.linear,
         });
     }
     Ok(stages)

@@ -84,11 +84,19 @@ pub(super) struct RawConnection {
     #[serde(rename = "@endConnector")]
     pub(super) end_connector: String,
     #[serde(rename = "LinearTransformation")]
-    pub(super) linear: Option<serde::de::IgnoredAny>,
+    pub(super) linear: Option<RawLinear>,
     #[serde(rename = "BooleanMappingTransformation")]
     pub(super) boolean_mapping: Option<serde::de::IgnoredAny>,
     #[serde(rename = "IntegerMappingTransformation")]
     pub(super) integer_mapping: Option<serde::de::IgnoredAny>,
+}
+
+#[derive(Deserialize)]
+pub(super) struct RawLinear {
+    #[serde(rename = "@factor")]
+    pub(super) factor: Option<String>,
+    #[serde(rename = "@offset")]
+    pub(super) offset: Option<String>,
 }
 
 #[derive(Deserialize)]

@@ -194,7 +194,7 @@ fn convert_component(raw: RawComponent, root: &Path) -> Result<Component> {
 }
 
 fn convert_connection(raw: RawConnection) -> Result<Connection> {
-    let connection = Connection {
+    let mut connection = Connection {
         start: Endpoint {
             element: raw.start_element.filter(|e| !e.is_empty()),
             connector: raw.start_connector,
@@ -203,13 +203,42 @@ fn convert_connection(raw: RawConnection) -> Result<Connection> {
             element: raw.end_element.filter(|e| !e.is_empty()),
             connector: raw.end_connector,
         },
+        linear: None,
     };
-    if raw.linear.is_some() || raw.boolean_mapping.is_some() || raw.integer_mapping.is_some() {
-        bail!(
-            "connection {} -> {}: transformations are not supported",
-            connection.start,
-            connection.end
-        );
+    let context = || format!("connection {} -> {}", connection.start, connection.end);
+    for (present, name) in [
+        (
+            raw.boolean_mapping.is_some(),
+            "BooleanMappingTransformation",
+        ),
+        (
+            raw.integer_mapping.is_some(),
+            "IntegerMappingTransformation",
+        ),
+    ] {
+        if present {
+            bail!(
+                "{}: ssc:{name} is not supported (ssc:LinearTransformation is)",
+                context()
+            );
+        }
+    }
+    if let Some(linear) = raw.linear {
+        let number = |text: Option<String>, name: &str, default: f64| -> Result<f64> {
+            let Some(text) = text else {
+                return Ok(default);
+            };
+            match text.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => bail!(
+                    "{}: ssc:LinearTransformation {name}=\"{text}\" is not a finite number",
+                    context()
+                ),
+            }
+        };
+        let factor = number(linear.factor, "factor", 1.0)?;
+        let offset = number(linear.offset, "offset", 0.0)?;
+        connection.linear = Some(LinearTransformation { factor, offset });
     }
     Ok(connection)
 }
