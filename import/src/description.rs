@@ -173,6 +173,53 @@ pub struct CoSimulationCapabilities {
     pub provides_directional_derivative: bool,
 }
 
+/// A `<Unit>` of `<UnitDefinitions>` (FMI 2.0 section 2.2.2, FMI 3.0 section 2.4.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitDefinition {
+    /// `name`, the unit a variable's `unit` attribute names.
+    pub name: String,
+    /// Its `<BaseUnit>`, if it has a readable one (`None`: nothing is known of it).
+    pub base: Option<BaseUnit>,
+}
+
+/// A `<BaseUnit>`: a value `v` in the unit is `factor * v + offset` in the SI base units to the
+/// exponents (`kg`, `m`, `s`, `A`, `K`, `mol`, `cd`, `rad`, in [`BaseUnit::NAMES`]'s order).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseUnit {
+    /// The exponents of [`BaseUnit::NAMES`] (0 where the attribute is absent).
+    pub exponents: [i32; 8],
+    /// Default 1.
+    pub factor: f64,
+    /// Default 0.
+    pub offset: f64,
+}
+
+impl BaseUnit {
+    /// The base units' attribute names, in the order of [`BaseUnit::exponents`].
+    pub const NAMES: [&'static str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+
+    /// The quantity as `kg.m2.s-2` (`1` for a dimensionless one).
+    pub fn quantity(&self) -> String {
+        let parts: Vec<String> = Self::NAMES
+            .iter()
+            .zip(self.exponents)
+            .filter(|(_, e)| *e != 0)
+            .map(|(n, e)| {
+                if e == 1 {
+                    n.to_string()
+                } else {
+                    format!("{n}{e}")
+                }
+            })
+            .collect();
+        if parts.is_empty() {
+            "1".to_owned()
+        } else {
+            parts.join(".")
+        }
+    }
+}
+
 /// What a `modelDescription.xml` declares beyond what a master uses, as written (for reports:
 /// `legsim info`). The attribute values are the file's text, unparsed.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -201,6 +248,9 @@ pub struct Declared {
     pub default_experiment: Vec<(String, String)>,
     /// The names of the `<UnitDefinitions>` units.
     pub units: Vec<String>,
+    /// The `<UnitDefinitions>` units with their `<BaseUnit>`s: what a master converts
+    /// connected values between units with.
+    pub unit_definitions: Vec<UnitDefinition>,
     /// The names of the `<LogCategories>` categories.
     pub log_categories: Vec<String>,
     /// The number of continuous states: FMI 2.0's `<Derivatives>` unknowns, FMI 3.0's

@@ -44,8 +44,8 @@ pub mod log;
 
 pub use component::{Component, Fmu, Instance, InstanceOptions};
 pub use description::{
-    CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, ModelDescription,
-    ModelVariable, OutputDependencies, ScalarType,
+    BaseUnit, CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind,
+    ModelDescription, ModelVariable, OutputDependencies, ScalarType, UnitDefinition,
 };
 pub use error::{CallError, ImportError};
 pub use fmi2::SavedState;

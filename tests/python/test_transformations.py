@@ -1,11 +1,13 @@
-"""Connection transformations (issue 33, item 5): another lab's controller in degrees on our
-plant in radians, through `ssc:LinearTransformation` in the SSD.
+"""Connection transformations and unit conversion (issue 33, item 5): another lab's controller
+in degrees on our plant in radians.
 
 The partner test FMU (target/test-fmus/PartnerController.fmu: our controller law under other
 names, angles in degrees, test-fmus/models/src/partner.rs) gets the plant's ankle angle and
-velocity through `factor="57.29577951308232"` (180/pi). Run by `legsim run`, that system equals
-the SI system with our ImpedanceController (both at their FMUs' defaults: set B on the prescribed
-residual limb), and libcosim, which implements the same transformation, gives the same run.
+velocity through `ssc:LinearTransformation factor="57.29577951308232"` (180/pi), or through
+plain connections that the master converts from the two FMUs' unit definitions (rad into deg).
+Run by `legsim run`, that system equals the SI system with our ImpedanceController (both at their
+FMUs' defaults: set B on the prescribed residual limb); libcosim, which implements the
+transformation, and OMSimulator, which converts the units an SSD declares, give the same runs.
 """
 
 import math
@@ -29,6 +31,7 @@ SSD = """<?xml version="1.0" encoding="UTF-8"?>
     xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
     xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
     xmlns:osp="http://opensimulationplatform.com/SSP/OSPAnnotations"
+    xmlns:oms="https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
     version="1.0" name="partner">
   <ssd:System name="partner">
     <ssd:Elements>
@@ -46,8 +49,17 @@ SSD = """<?xml version="1.0" encoding="UTF-8"?>
     <ssd:Connections>
 {connections}
     </ssd:Connections>
+    <ssd:Annotations>
+      <ssc:Annotation type="org.openmodelica">
+        <oms:Annotations>
+          <oms:SimulationInformation>
+            <oms:FixedStepMaster description="oms-ma" stepSize="{step}" absoluteTolerance="0.0001" relativeTolerance="0.0001"/>
+          </oms:SimulationInformation>
+        </oms:Annotations>
+      </ssc:Annotation>
+    </ssd:Annotations>
   </ssd:System>
-  <ssd:DefaultExperiment startTime="0" stopTime="{stop}">
+{units}  <ssd:DefaultExperiment startTime="0" stopTime="{stop}">
     <ssd:Annotations>
       <ssc:Annotation type="com.opensimulationplatform">
         <osp:Algorithm><osp:FixedStepAlgorithm baseStepSize="{step}"/></osp:Algorithm>
@@ -66,24 +78,42 @@ def connection(start, start_connector, end, end_connector, factor=None):
     return head + f'>\n        <ssc:LinearTransformation factor="{factor!r}"/>\n      </ssd:Connection>'
 
 
-def connectors(element, connections):
+# The connectors' units, as their FMUs declare them, and those units' definitions (SSP 1.0's
+# ssc:Unit, FMI's BaseUnit), for an SSD that declares them too (OMSimulator converts from those).
+CONNECTOR_UNITS = {"ankle_angle": "rad", "ankle_velocity": "rad/s", "heel_force": "N",
+                   "ankle_torque": "N.m", "AnkleAngle": "deg", "AnkleVelocity": "deg/s",
+                   "HeelLoad": "N", "MotorTorque": "N.m"}
+UNITS = """  <ssd:Units>
+    <ssc:Unit name="rad"><ssc:BaseUnit rad="1"/></ssc:Unit>
+    <ssc:Unit name="rad/s"><ssc:BaseUnit s="-1" rad="1"/></ssc:Unit>
+    <ssc:Unit name="deg"><ssc:BaseUnit rad="1" factor="0.017453292519943295"/></ssc:Unit>
+    <ssc:Unit name="deg/s"><ssc:BaseUnit s="-1" rad="1" factor="0.017453292519943295"/></ssc:Unit>
+    <ssc:Unit name="N"><ssc:BaseUnit kg="1" m="1" s="-2"/></ssc:Unit>
+    <ssc:Unit name="N.m"><ssc:BaseUnit kg="1" m="2" s="-2"/></ssc:Unit>
+  </ssd:Units>
+"""
+
+
+def connectors(element, connections, units):
     """The Real connectors of `element` its connections name (libcosim resolves a connection
-    through its components' declared connectors)."""
+    through its components' declared connectors), with their units if `units`."""
     found = []
     for c in connections:
         attrs = dict(part.split("=", 1) for part in c.split()[1:5])
         for end, kind in (("start", "output"), ("end", "input")):
             if attrs[f"{end}Element"].strip('"') == element:
                 name = attrs[f"{end}Connector"].strip('"/>')
-                found.append(f'          <ssd:Connector name="{name}" kind="{kind}"><ssc:Real/>'
+                real = f'<ssc:Real unit="{CONNECTOR_UNITS[name]}"/>' if units else "<ssc:Real/>"
+                found.append(f'          <ssd:Connector name="{name}" kind="{kind}">{real}'
                              "</ssd:Connector>")
     return "\n".join(found)
 
 
-def pack(path, controller_fmu, plant_fmu, connections):
+def pack(path, controller_fmu, plant_fmu, connections, units=False):
     ssd = SSD.format(controller=controller_fmu.name, connections="\n".join(connections),
-                     controller_connectors=connectors("controller", connections),
-                     plant_connectors=connectors("plant", connections), stop=STOP, step=STEP)
+                     controller_connectors=connectors("controller", connections, units),
+                     plant_connectors=connectors("plant", connections, units),
+                     units=UNITS if units else "", stop=STOP, step=STEP)
     with zipfile.ZipFile(path, "w") as z:
         z.writestr("SystemStructure.ssd", ssd)
         z.write(controller_fmu, f"resources/{controller_fmu.name}")
@@ -176,6 +206,88 @@ def test_libcosim_applies_the_same_transformation(legsim, systems, read_results,
         err = float(np.max(np.abs(theirs[:, k] - x)))
         print(f"libcosim {'.'.join(columns[k])}: {err:.3g} of {scale:.4g}")
         assert err <= 1e-9 * scale, (columns[k], err, scale)
+
+
+PLAIN = [
+    connection("plant", "ankle_angle", "controller", "AnkleAngle"),
+    connection("plant", "ankle_velocity", "controller", "AnkleVelocity"),
+    connection("plant", "heel_force", "controller", "HeelLoad"),
+    connection("controller", "MotorTorque", "plant", "ankle_torque"),
+]
+
+
+@pytest.fixture(scope="module")
+def converted(plant_fmu, partner_fmu, tmp_path_factory):
+    """The partner's system with plain connections: rad into deg left to the units."""
+    return pack(tmp_path_factory.mktemp("units") / "units.ssp", partner_fmu, plant_fmu, PLAIN)
+
+
+def test_connector_units_are_converted_as_the_transformation_does(
+        legsim, systems, converted, read_results, tmp_path):
+    """plant.ankle_angle is in rad (BaseUnit rad=1), AnkleAngle in deg (rad=1, factor
+    0.017453292519943295): the master converts with factor 1/0.017453292519943295, which is
+    57.29577951308232 exactly, so the run is the transformation's bit for bit."""
+    _, degrees = systems
+    explicit = run(legsim, degrees, tmp_path / "explicit.csv", read_results)
+    p = subprocess.run([str(legsim), "run", str(converted), "--out", str(tmp_path / "u.csv")],
+                       capture_output=True, text=True, check=True)
+    assert "plant.ankle_angle -> controller.AnkleAngle [rad] -> [deg]: x 57.29577951308232 + 0" \
+        in p.stderr, p.stderr
+    assert "ankle_velocity -> controller.AnkleVelocity [rad/s] -> [deg/s]" in p.stderr, p.stderr
+    units = read_results(tmp_path / "u.csv")
+    for column in explicit:
+        assert np.array_equal(explicit[column], units[column]), column
+    # Switched off, the controller takes radians for degrees: another gait.
+    raw = tmp_path / "raw.csv"
+    subprocess.run([str(legsim), "run", str(converted), "--out", str(raw),
+                    "--no-unit-conversion"], check=True, capture_output=True)
+    raw = read_results(raw)
+    assert np.max(np.abs(raw["controller.MotorTorque"] - units["controller.MotorTorque"])) > 1.0
+
+
+def test_omsimulator_converts_the_units_the_ssd_declares_as_legsim_does(
+        legsim, plant_fmu, partner_fmu, read_results, tmp_path):
+    """OMSimulator converts between the units the SSD's connectors declare (ssc:Real unit,
+    ssd:Units), legsim between the FMUs' own: with the two declaring the same units the runs
+    agree, OMSimulator's plant first as `--coupling gauss-seidel` (test_omsimulator.py), to its
+    result file's 12 digits. Measured with the OMSimulator of ../shared: it applies no
+    ssc:LinearTransformation and converts nothing without the SSD's units (its runs of those
+    systems are legsim's --no-unit-conversion run to 5e-11): the SSD here declares them."""
+    from test_omsimulator import OMS, read_result, run_oms
+    if not OMS.is_file():
+        pytest.skip(f"OMSimulator not found at {OMS} (../shared/tools/omsimulator)")
+    ssp = pack(tmp_path / "declared.ssp", partner_fmu, plant_fmu, PLAIN, units=True)
+    run_oms(OMS, tmp_path, "declared.ssp", "--mode=cs", f"--stopTime={STOP}",
+            f"--stepSize={STEP}", "--resultFile=oms.csv")
+    theirs = read_result(tmp_path / "oms.csv", STOP)
+    out = tmp_path / "legsim.csv"
+    subprocess.run([str(legsim), "run", str(ssp), "--coupling", "gauss-seidel", "--record",
+                    "controller.AnkleAngle,plant.ankle_angle,controller.MotorTorque", "--out",
+                    str(out)], check=True, capture_output=True)
+    ours = read_results(out)
+    for column in ["controller.AnkleAngle", "plant.ankle_angle", "controller.MotorTorque"]:
+        x = ours[column]
+        y = theirs["partner.partner." + column][:len(x)]
+        scale = max(1.0, float(np.max(np.abs(x))))
+        err = float(np.max(np.abs(x - y)))
+        print(f"OMSimulator {column}: {err:.3g} of {scale:.4g}")
+        assert err <= 1e-9 * scale, (column, err, scale)
+
+
+def test_units_of_different_quantities_are_refused_by_name(
+        legsim, plant_fmu, partner_fmu, tmp_path):
+    mixed = pack(tmp_path / "mixed.ssp", partner_fmu, plant_fmu, [
+        connection("plant", "heel_force", "controller", "AnkleAngle"),
+    ])
+    p = subprocess.run([str(legsim), "run", str(mixed), "--out", str(tmp_path / "m.csv")],
+                       capture_output=True, text=True)
+    assert p.returncode != 0, p.stderr
+    assert "heel_force is in N (kg.m.s-2) and AnkleAngle in deg (rad)" in p.stderr, p.stderr
+    assert "different quantities" in p.stderr, p.stderr
+    # Switched off, the values pass as they are.
+    subprocess.run([str(legsim), "run", str(mixed), "--out", str(tmp_path / "m.csv"),
+                    "--no-unit-conversion", "--stop-time", "0.01"], check=True,
+                   capture_output=True)
 
 
 def test_a_transformation_on_another_type_or_a_mapping_is_refused_by_name(

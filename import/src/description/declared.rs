@@ -7,7 +7,7 @@ use std::fmt;
 use serde::Deserialize;
 use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
 
-use super::Declared;
+use super::{BaseUnit, Declared, UnitDefinition};
 
 #[derive(Deserialize)]
 struct RawDeclared {
@@ -48,7 +48,72 @@ struct Named {
 #[derive(Deserialize)]
 struct RawUnits {
     #[serde(rename = "Unit", default)]
-    units: Vec<Named>,
+    units: Vec<RawUnit>,
+}
+
+#[derive(Deserialize)]
+struct RawUnit {
+    #[serde(rename = "@name")]
+    name: Option<String>,
+    #[serde(rename = "BaseUnit")]
+    base: Option<RawBaseUnit>,
+}
+
+/// `<BaseUnit>`'s attributes as written: the exponents (`kg` ... `rad`), `factor`, `offset`.
+#[derive(Deserialize)]
+struct RawBaseUnit {
+    #[serde(rename = "@kg")]
+    kg: Option<String>,
+    #[serde(rename = "@m")]
+    m: Option<String>,
+    #[serde(rename = "@s")]
+    s: Option<String>,
+    #[serde(rename = "@A")]
+    a: Option<String>,
+    #[serde(rename = "@K")]
+    k: Option<String>,
+    #[serde(rename = "@mol")]
+    mol: Option<String>,
+    #[serde(rename = "@cd")]
+    cd: Option<String>,
+    #[serde(rename = "@rad")]
+    rad: Option<String>,
+    #[serde(rename = "@factor")]
+    factor: Option<String>,
+    #[serde(rename = "@offset")]
+    offset: Option<String>,
+}
+
+impl RawBaseUnit {
+    /// The base unit, `None` if an attribute is not a number of its kind (such a unit converts
+    /// nothing rather than failing the whole description).
+    fn parse(self) -> Option<BaseUnit> {
+        let exponent = |text: Option<String>| match text {
+            None => Some(0),
+            Some(t) => t.trim().parse::<i32>().ok(),
+        };
+        let number = |text: Option<String>, default: f64| match text {
+            None => Some(default),
+            Some(t) => t.trim().parse::<f64>().ok().filter(|v| v.is_finite()),
+        };
+        let exponents = [
+            exponent(self.kg)?,
+            exponent(self.m)?,
+            exponent(self.s)?,
+            exponent(self.a)?,
+            exponent(self.k)?,
+            exponent(self.mol)?,
+            exponent(self.cd)?,
+            exponent(self.rad)?,
+        ];
+        let factor = number(self.factor, 1.0).filter(|f| *f != 0.0)?;
+        let offset = number(self.offset, 0.0)?;
+        Some(BaseUnit {
+            exponents,
+            factor,
+            offset,
+        })
+    }
 }
 
 #[derive(Deserialize)]
@@ -141,6 +206,18 @@ impl Declared {
         let items = raw.model_structure.map(|s| s.items).unwrap_or_default();
         let (continuous_states, event_indicators) = structure_counts(&items);
         let counted_indicators = (event_indicators > 0).then(|| event_indicators.to_string());
+        let unit_definitions: Vec<UnitDefinition> = raw
+            .unit_definitions
+            .map(|u| u.units)
+            .unwrap_or_default()
+            .into_iter()
+            .filter_map(|u| {
+                Some(UnitDefinition {
+                    name: u.name?,
+                    base: u.base.and_then(RawBaseUnit::parse),
+                })
+            })
+            .collect();
         Ok(Declared {
             version: raw.version,
             author: raw.author,
@@ -152,7 +229,8 @@ impl Declared {
             co_simulation: raw.co_simulation.map(|a| a.0),
             model_exchange: raw.model_exchange.map(|a| a.0),
             default_experiment: raw.default_experiment.map(|a| a.0).unwrap_or_default(),
-            units: names(raw.unit_definitions.map(|u| u.units).unwrap_or_default()),
+            units: unit_definitions.iter().map(|u| u.name.clone()).collect(),
+            unit_definitions,
             log_categories: names(raw.log_categories.map(|c| c.categories).unwrap_or_default()),
             continuous_states,
         })

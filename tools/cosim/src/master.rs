@@ -80,6 +80,10 @@ pub struct RunOptions {
     /// Step rejection and rollback (README "Step rejection and rollback"); `None`: the plain
     /// fixed-step loop.
     pub rollback: Option<Rollback>,
+    /// Pass connected values as they are, without converting between the connectors' units
+    /// (`--no-unit-conversion`); by default a Real connection between two units of one
+    /// quantity converts (README "Units").
+    pub keep_units: bool,
 }
 
 /// What a completed run did.
@@ -102,6 +106,9 @@ pub struct RunSummary {
     pub substeps: u64,
     /// The FMU that asked to end the run before the stop time, if one did.
     pub ended: Option<Ended>,
+    /// The connections whose values were converted between units, as
+    /// `from.output [unit] -> to.input [unit]: x factor + offset`.
+    pub unit_conversions: Vec<String>,
 }
 
 /// An FMU asked to end the simulation (FMI 2.0: `fmi2Discard` from `fmi2DoStep`, then
@@ -250,7 +257,8 @@ fn run_capturing<W: Write>(
     if options.rollback.is_some() {
         step_control::check_components(&members)?;
     }
-    let links = stages::resolve_links(system, &members)?;
+    let links = stages::resolve_links(system, &members, !options.keep_units)?;
+    let conversions = stages::conversions(&links, &members);
     let stages_of = stages::link_stages(&links, &members, options.coupling)?;
     let stages = stages::build_stages(&links, &stages_of, &members)?;
     let reuse = Reuse {
@@ -321,6 +329,7 @@ fn run_capturing<W: Write>(
         rejected_steps: control.as_ref().map_or(0, |c| c.rejected_steps),
         substeps: control.as_ref().map_or(0, |c| c.substeps),
         ended,
+        unit_conversions: conversions,
     };
     Ok((summary, recorder.take_recorded()))
 }

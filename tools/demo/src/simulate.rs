@@ -192,6 +192,7 @@ fn run_options(
         progress: false,
         echo_log: false,
         rollback: None,
+        keep_units: false,
     }
 }
 

@@ -54,6 +54,11 @@ pub struct Args {
     /// step / 2^k). Implies --rollback.
     #[arg(long, value_name = "H")]
     pub min_step: Option<f64>,
+    /// Pass connected values as they are: no conversion between two connectors' units of one
+    /// quantity (rad into deg, ...) from their FMUs' unit definitions, and no refusal of a
+    /// connection between different quantities.
+    #[arg(long)]
+    pub no_unit_conversion: bool,
 }
 
 fn options(args: &Args) -> RunOptions {
@@ -67,6 +72,7 @@ fn options(args: &Args) -> RunOptions {
         progress: true,
         echo_log: args.verbose,
         rollback: rollback(args),
+        keep_units: args.no_unit_conversion,
     }
 }
 
@@ -125,6 +131,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(path) => legsim_cosim::run_to_output(&package, &options, path)?,
         None => legsim_cosim::run(&package, &options, std::io::stdout().lock())?,
     };
+    for conversion in &summary.unit_conversions {
+        eprintln!("legsim run: {conversion}");
+    }
     if let Some(ended) = &summary.ended {
         eprintln!("legsim run: {ended}, before the stop time; the rows up to it are kept");
     }

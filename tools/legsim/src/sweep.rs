@@ -157,6 +157,7 @@ fn run_sweep(args: RunArgs) -> Result<()> {
         progress: false,
         echo_log: false,
         rollback: None,
+        keep_units: false,
     };
     legsim_cosim::check_options(&base)?;
     let package = legsim_cosim::Package::open(&system)

@@ -203,6 +203,7 @@ pub fn run(args: Args) -> Result<()> {
             progress: false,
             echo_log: false,
             rollback: None,
+            keep_units: false,
         },
         average_last: args.average_last,
         max_iters: args.max_iters,

@@ -3,7 +3,7 @@
 
 use anyhow::{Context, Result, bail};
 use fmi2::Causality;
-use legsim_import::CallError;
+use legsim_import::{CallError, ModelDescription, ModelVariable};
 
 use super::Coupling;
 use super::buffers::{Buffers, Kind, Slot, kind_of};
@@ -86,9 +86,15 @@ pub(super) struct Link {
 }
 
 /// The element-to-element connections of `system`, checked: output to input, same type, one
-/// connection per input, a transformation on Real connectors only. Connections from system
-/// parameters are left to the assignments.
-pub(super) fn resolve_links(system: &SystemStructure, members: &[Member]) -> Result<Vec<Link>> {
+/// connection per input, a transformation on Real connectors only. A Real connection between
+/// different units of one quantity converts its value (`convert_units`, [`unit_conversion`])
+/// unless it has its own transformation. Connections from system parameters are left to the
+/// assignments.
+pub(super) fn resolve_links(
+    system: &SystemStructure,
+    members: &[Member],
+    convert_units: bool,
+) -> Result<Vec<Link>> {
     let mut links = Vec::new();
     for c in &system.connections {
         let context = || format!("connection {} -> {}", c.start, c.end);
@@ -145,15 +151,84 @@ pub(super) fn resolve_links(system: &SystemStructure, members: &[Member]) -> Res
                 out_var.scalar_type
             );
         }
+        let converted = match (c.linear, convert_units) {
+            (None, true) if kind_of(out_var)? == Kind::Real => unit_conversion(
+                (out_var, members[from].description()),
+                (in_var, members[to].description()),
+            )
+            .with_context(context)?,
+            _ => None,
+        };
         links.push(Link {
             from,
             output,
             to,
             input,
-            linear: c.linear,
+            linear: c.linear.or(converted),
         });
     }
     Ok(links)
+}
+
+/// The conversion of a value in `from`'s unit into `to`'s, from the units' `<BaseUnit>`s in
+/// their FMUs' descriptions: `None` when the units are the same, or one is undeclared or has no
+/// base unit (nothing known to convert); an error when they measure different quantities.
+/// In the base units `v_si = f v + o`, so `v_to = (f_from v + o_from - o_to) / f_to`.
+pub(super) fn unit_conversion(
+    (out_var, out_description): (&ModelVariable, &ModelDescription),
+    (in_var, in_description): (&ModelVariable, &ModelDescription),
+) -> Result<Option<LinearTransformation>> {
+    let (Some(from), Some(to)) = (&out_var.unit, &in_var.unit) else {
+        return Ok(None);
+    };
+    if from == to {
+        return Ok(None);
+    }
+    let base = |d: &ModelDescription, unit: &str| {
+        let units = &d.declared.unit_definitions;
+        units.iter().find(|u| u.name == unit).and_then(|u| u.base)
+    };
+    let (Some(a), Some(b)) = (base(out_description, from), base(in_description, to)) else {
+        return Ok(None);
+    };
+    if a.exponents != b.exponents {
+        bail!(
+            "{} is in {from} ({}) and {} in {to} ({}): they measure different quantities \
+             (connect matching variables, or give the connection an ssc:LinearTransformation and \
+             run with --no-unit-conversion)",
+            out_var.name,
+            a.quantity(),
+            in_var.name,
+            b.quantity()
+        );
+    }
+    let linear = LinearTransformation {
+        factor: a.factor / b.factor,
+        offset: (a.offset - b.offset) / b.factor,
+    };
+    Ok((linear.factor != 1.0 || linear.offset != 0.0).then_some(linear))
+}
+
+/// The links converted between units (no transformation of their own in `system`), as
+/// `from.output [unit] -> to.input [unit]: x factor + offset`.
+pub(super) fn conversions(links: &[Link], members: &[Member]) -> Vec<String> {
+    links
+        .iter()
+        .filter_map(|l| {
+            let linear = l.linear?;
+            let out_var = &members[l.from].description().variables[l.output];
+            let in_var = &members[l.to].description().variables[l.input];
+            let (from, to) = (out_var.unit.as_deref()?, in_var.unit.as_deref()?);
+            (from != to).then(|| {
+                format!(
+                    "{} [{from}] -> [{to}]: x {} + {}",
+                    link_name(l, members),
+                    linear.factor,
+                    linear.offset
+                )
+            })
+        })
+        .collect()
 }
 
 /// The stage of each link: 0 for Jacobi; for Gauss-Seidel one more than the latest link that
