@@ -304,6 +304,29 @@ mod tests {
     }
 
     #[test]
+    fn base_units_are_read_with_their_defaults_and_a_bad_one_is_unknown() {
+        let md = ModelDescription::parse(&MD.replace(
+            r#"<Unit name="s"/>"#,
+            r#"<Unit name="s"/><Unit name="degC"><BaseUnit K="1" offset="273.15"/></Unit>
+            <Unit name="deg/s"><BaseUnit s="-1" rad="1" factor="0.017453292519943295"/></Unit>
+            <Unit name="odd"><BaseUnit m="half"/></Unit>"#,
+        ))
+        .unwrap();
+        let units = &md.declared.unit_definitions;
+        let base = |name: &str| units.iter().find(|u| u.name == name).unwrap().base;
+        let m = base("m").unwrap();
+        assert_eq!((m.exponents, m.factor, m.offset), ([0, 1, 0, 0, 0, 0, 0, 0], 1.0, 0.0));
+        assert_eq!(base("s"), None);
+        let celsius = base("degC").unwrap();
+        assert_eq!((celsius.quantity(), celsius.offset), ("K".to_owned(), 273.15));
+        let rate = base("deg/s").unwrap();
+        assert_eq!(rate.quantity(), "s-1.rad");
+        assert_eq!(rate.factor, 0.017453292519943295);
+        assert_eq!(base("odd"), None);
+        assert_eq!(md.declared.units.len(), 5);
+    }
+
+    #[test]
     fn a_description_without_the_optional_parts_declares_nothing() {
         let md = ModelDescription::parse(
             r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"><ModelVariables/></fmiModelDescription>"#,
