@@ -4,6 +4,8 @@ writes (treadmill.ssp inside it). From a directory outside the checkout, with a 
 nothing (no cargo), their results equal the checkout's demo (which packs its own from the release
 binaries) byte for byte; no executable holds a path of the checkout."""
 
+import hashlib
+import json
 import os
 import shutil
 import subprocess
@@ -66,6 +68,10 @@ def test_a_bundled_legsim_runs_the_demo_alone(legsim, checkout_demo, tmp_path):
     out = elsewhere / "out"
     assert (out / "treadmill.ssp").read_bytes() == (made / "treadmill.ssp").read_bytes()
     assert_same_results(out, checkout_demo)
+    # summary.json names the package the runs came from.
+    package = json.loads((out / "summary.json").read_text())["metadata"]["package"]
+    digest = hashlib.sha256((out / "treadmill.ssp").read_bytes()).hexdigest()
+    assert package["sha256"] == digest and package["origin"] == "written by the demo", package
     # Neither the build's executable nor the bundle names the checkout (the treadmill system is
     # compiled in, the source tree found at run time).
     checkout = str(ROOT.resolve()).encode()

@@ -315,10 +315,16 @@ mod tests {
         let units = &md.declared.unit_definitions;
         let base = |name: &str| units.iter().find(|u| u.name == name).unwrap().base;
         let m = base("m").unwrap();
-        assert_eq!((m.exponents, m.factor, m.offset), ([0, 1, 0, 0, 0, 0, 0, 0], 1.0, 0.0));
+        assert_eq!(
+            (m.exponents, m.factor, m.offset),
+            ([0, 1, 0, 0, 0, 0, 0, 0], 1.0, 0.0)
+        );
         assert_eq!(base("s"), None);
         let celsius = base("degC").unwrap();
-        assert_eq!((celsius.quantity(), celsius.offset), ("K".to_owned(), 273.15));
+        assert_eq!(
+            (celsius.quantity(), celsius.offset),
+            ("K".to_owned(), 273.15)
+        );
         let rate = base("deg/s").unwrap();
         assert_eq!(rate.quantity(), "s-1.rad");
         assert_eq!(rate.factor, 0.017453292519943295);

@@ -685,6 +685,41 @@ struct Metadata {
     params: Vec<String>,
     /// The subject and the normative gait of each run's `plant_report`.
     normative_reference: report::NormativeReference,
+    /// The package the runs were simulated from (absent with existing results).
+    package: Option<PackageUsed>,
+}
+
+/// Which system the runs co-simulated: the FMUs and parameter sets a result came from.
+#[derive(Serialize)]
+struct PackageUsed {
+    path: String,
+    /// SHA-256 of the `.ssp` file (hex).
+    sha256: String,
+    /// Written by this demo (packed from the source tree's FMUs, or the one inside a bundled
+    /// legsim), or given (`--ssp`).
+    origin: &'static str,
+}
+
+/// The package of `results`, hashed: `None` for existing results.
+fn package_used(results: &Results) -> Result<Option<PackageUsed>> {
+    use sha2::{Digest, Sha256};
+    let Results::Simulate { ssp, packed } = results else {
+        return Ok(None);
+    };
+    let bytes = std::fs::read(ssp).with_context(|| format!("cannot read {}", ssp.display()))?;
+    let sha256 = Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    Ok(Some(PackageUsed {
+        path: ssp.display().to_string(),
+        sha256,
+        origin: if *packed {
+            "written by the demo"
+        } else {
+            "given (--ssp)"
+        },
+    }))
 }
 
 fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analysis) -> Result<()> {
@@ -718,6 +753,7 @@ fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analysis) -> Res
             jump_threshold: findings::JUMP_THRESHOLD,
             params: options.params.clone(),
             normative_reference: report::normative_reference(analysis.group),
+            package: package_used(&options.results)?,
         },
         sets: &analysis.summaries,
         variants: &analysis.variants,
