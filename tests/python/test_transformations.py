@@ -307,3 +307,100 @@ def test_a_transformation_on_another_type_or_a_mapping_is_refused_by_name(
     p = subprocess.run([str(legsim), "run", str(garbage), "--out", str(tmp_path / "y.csv")],
                        capture_output=True, text=True)
     assert p.returncode != 0 and 'factor="fast" is not a finite number' in p.stderr, p.stderr
+
+
+MAPPING = """# contract name = the partner FMU's variable (legsim device --mapping takes the same file)
+ankle_angle = "AnkleAngle"
+ankle_velocity = "AnkleVelocity"
+heel_force = "HeelLoad"
+ankle_torque = "MotorTorque"
+phase = "GaitPhase"
+stiffness = "Stiffness"
+damping = "Damping"
+theta_eq = "EqAngle"
+stride_period = "StridePeriod"
+"theta_eq[1]" = "ThetaEq1"
+torque_limit = "TorqueLimit"
+"""
+# `legsim run treadmill.ssp --controller PartnerController.fmu` against the shipped controller
+# over 3 s of the default system (set B worn by the neuromuscular subject adapted to it),
+# each signal's largest difference relative to max(1, max |signal|): measured 3.6e-10 at most
+# (plant.applied_torque; ankle angle 5.8e-12, the controller's torque 4.4e-12): the partner's
+# degrees round trip (x 180/pi, then to_radians) changes last bits, which the whole body's foot
+# contacts amplify as in the cross-checks (test_master_crosscheck.py).
+PARTNER_TOLERANCE = 1e-8
+
+
+def test_a_partner_controller_in_the_treadmill_under_the_contracts_names(
+        legsim, treadmill_ssp, partner_fmu, read_results, tmp_path):
+    """`--controller FILE.fmu --mapping FILE.toml` puts the partner in the treadmill's
+    `controller`: the system keeps the contract's names (its connections, B_tuned's parameters,
+    the CSV's columns, in the contract's units), the mapping says the partner's. Its own values
+    are set B's: the parameters B_tuned.ssv sets that it lacks are reported, not set, and the
+    run equals the shipped controller's."""
+    mapping = tmp_path / "partner.toml"
+    mapping.write_text(MAPPING)
+    si = run(legsim, treadmill_ssp, tmp_path / "si.csv", read_results, "--stop-time", "3")
+    p = subprocess.run([str(legsim), "run", str(treadmill_ssp), "--stop-time", "3",
+                        "--controller", str(partner_fmu), "--mapping", str(mapping),
+                        "--out", str(tmp_path / "partner.csv")], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert "plant.thigh_angle -> controller.thigh_angle: left out" in p.stderr, p.stderr
+    assert "not set (a binding's parameters" in p.stderr and "controller.k[0]" in p.stderr
+    assert "controller.theta_eq[1]: -0.2617 rad set as -14.99430549857364" in p.stderr, p.stderr
+    partner = read_results(tmp_path / "partner.csv")
+    for column in ["plant.ankle_angle", "plant.heel_force", "plant.applied_torque",
+                   "controller.ankle_torque", "controller.phase", "controller.stiffness",
+                   "controller.damping", "controller.theta_eq"]:
+        x, y = si[column], partner[column]
+        scale = max(1.0, float(np.max(np.abs(x))))
+        err = float(np.max(np.abs(x - y)))
+        print(f"partner {column}: {err:.3g} of {scale:.4g}")
+        assert err <= PARTNER_TOLERANCE * scale, (column, err, scale)
+    # A --param the partner cannot take is an error that names it (never skipped).
+    bad = subprocess.run([str(legsim), "run", str(treadmill_ssp), "--stop-time", "0.01",
+                          "--controller", str(partner_fmu), "--mapping", str(mapping),
+                          "--param", "controller.k[0]=1", "--out", str(tmp_path / "x.csv")],
+                         capture_output=True, text=True)
+    assert bad.returncode != 0 and "k[0]" in bad.stderr, bad.stderr
+
+
+def test_the_demo_with_the_partner_reproduces_set_b(legsim, partner_fmu, tmp_path):
+    """`legsim demo --controller`: on the prescribed limb the partner's set B equals the
+    shipped controller's to 1e-9 of each signal's range (measured 2.4e-13; push-off power
+    180.19805206295817 W against ...806). On the neuromuscular subject the two runs part from
+    the last bits (the degrees round trip): 1e-12 of the ankle angle at 1.5 s, 1e-9 at 3.8 s,
+    1e-6 at 5.0 s, 1e-3 at 11.5 s, a heel strike a step apart at 13 s: the whole body's walk
+    grows a last-bit difference about a thousandfold every 1.2 s, as between two masters
+    (test_master_crosscheck.py), so there the demo's numbers agree as gaits, not as bits."""
+    from conftest import prescribed_limb_args
+    mapping = tmp_path / "partner.toml"
+    mapping.write_text(MAPPING)
+    common = ["demo", "--no-build", "--paper-only", "--set", "B", "--strides", "6",
+              "--average-last", "4", *prescribed_limb_args()]
+    ours, theirs = tmp_path / "ours", tmp_path / "partner"
+    subprocess.run([str(legsim), *common, "--out", str(ours)], check=True, capture_output=True,
+                   cwd=ROOT)
+    subprocess.run([str(legsim), *common, "--out", str(theirs), "--controller", str(partner_fmu),
+                    "--mapping", str(mapping)], check=True, capture_output=True, cwd=ROOT)
+    import csv
+    import json
+
+    def read(path):
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+        data = np.array([[float(x) for x in r] for r in rows[1:]])
+        return {c: data[:, i] for i, c in enumerate(rows[0])}
+
+    a, b = read(ours / "results_B.csv"), read(theirs / "results_B.csv")
+    assert len(a["time"]) == len(b["time"])
+    shared = [c for c in a if c in b]
+    assert len(shared) >= len(a) - 3  # the partner lacks the three condition flags
+    for c in shared:
+        scale = max(1.0, float(np.max(np.abs(a[c]))))
+        assert np.max(np.abs(a[c] - b[c])) <= 1e-9 * scale, c
+    summary = json.loads((theirs / "summary.json").read_text())
+    assert summary["metadata"]["controller"]["fmu"].endswith("PartnerController.fmu")
+    power = [json.loads((d / "summary.json").read_text())["sets"]["B"]["power"]["peak_push_off_w"]
+             for d in (ours, theirs)]
+    assert abs(power[0] - power[1]) <= 1e-9 * abs(power[0]), power

@@ -14,8 +14,8 @@ pub mod ssp;
 
 pub use master::{
     Coupling, Ended, MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, Rollback, RunOptions, RunSummary,
-    check_assignments, check_assignments_with, check_options, run, run_recorded, run_to_file,
-    run_to_output, run_to_output_recorded,
+    Substitute, check_assignments, check_assignments_with, check_options, run, run_recorded,
+    run_to_file, run_to_output, run_to_output_recorded,
 };
 pub use recorder::Recorded;
 pub use ssp::{Package, SetFile, pack, pack_with_sets, parameters_for, write_ssv};

@@ -84,6 +84,30 @@ pub struct RunOptions {
     /// (`--no-unit-conversion`); by default a Real connection between two units of one
     /// quantity converts (README "Units").
     pub keep_units: bool,
+    /// Another FMU in one component's place (`legsim run --controller`), if any.
+    pub substitute: Option<Substitute>,
+}
+
+/// Another FMU in the place of one of the system's components, under a mapping of names
+/// (README "Another FMU in a component's place"): a partner lab's controller in the
+/// treadmill. The system keeps its own names: connections, parameter sets, `--param` and
+/// `--record` name the component's variables as the system does, and `names` says what the
+/// FMU calls them. A value the system assigns is converted from the replaced FMU's unit of
+/// the variable into the new FMU's (`--no-unit-conversion` keeps it). A parameter a binding
+/// sets that the FMU lacks is not set, and a connection to one of the `optional` variables it
+/// lacks is left out; both are reported ([`RunSummary::substitution`]). Anything else it
+/// lacks is an error naming it.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Substitute {
+    /// The component replaced (`controller`).
+    pub component: String,
+    /// The FMU that takes its place.
+    pub fmu: std::path::PathBuf,
+    /// The system's names of the component's variables -> the FMU's (the others are the same).
+    pub names: std::collections::BTreeMap<String, String>,
+    /// The system's names of variables whose connections are left out when the FMU lacks them
+    /// (the contract's optional `thigh_angle`).
+    pub optional: Vec<String>,
 }
 
 /// What a completed run did.
@@ -109,6 +133,9 @@ pub struct RunSummary {
     /// The connections whose values were converted between units, as
     /// `from.output [unit] -> to.input [unit]: x factor + offset`.
     pub unit_conversions: Vec<String>,
+    /// What the substitute FMU changed ([`Substitute`]): parameters not set, connections left
+    /// out, values converted.
+    pub substitution: Vec<String>,
 }
 
 /// An FMU asked to end the simulation (FMI 2.0: `fmi2Discard` from `fmi2DoStep`, then
@@ -170,8 +197,9 @@ fn initialize(
     members: &[Member],
     instances: &mut [Instance],
     options: &RunOptions,
+    notes: &mut Vec<String>,
 ) -> Result<()> {
-    assignments::apply_assignments(system, members, instances, options)?;
+    assignments::apply_assignments(system, members, instances, options, notes)?;
     for instance in instances.iter_mut() {
         instance.enter_initialization_mode()?;
     }
@@ -253,11 +281,12 @@ fn run_capturing<W: Write>(
     capture: bool,
 ) -> Result<(RunSummary, Option<Recorded>)> {
     let system = &package.structure;
-    let members = members::open_members(package)?;
+    let members = members::open_members(package, options.substitute.as_ref())?;
     if options.rollback.is_some() {
         step_control::check_components(&members)?;
     }
-    let links = stages::resolve_links(system, &members, !options.keep_units)?;
+    let mut substitution = Vec::new();
+    let links = stages::resolve_links(system, &members, !options.keep_units, &mut substitution)?;
     let conversions = stages::conversions(&links, &members);
     let stages_of = stages::link_stages(&links, &members, options.coupling)?;
     let stages = stages::build_stages(&links, &stages_of, &members)?;
@@ -266,7 +295,12 @@ fn run_capturing<W: Write>(
         stages_of: &stages_of,
         stages: &stages,
     };
-    let recording = recording::build_recording(&members, options.record.as_deref(), &reuse)?;
+    let recording = recording::build_recording(
+        &members,
+        options.record.as_deref(),
+        &reuse,
+        options.keep_units,
+    )?;
     let (start, stop, step) = experiment::experiment(system, &members, options)?;
     let mut control = match &options.rollback {
         Some(r) => {
@@ -285,7 +319,7 @@ fn run_capturing<W: Write>(
         steps: experiment::step_count(start, stop, step),
     };
     let mut instances = instantiate_all(&members, options, start, stop)?;
-    initialize(system, &members, &mut instances, options)?;
+    initialize(system, &members, &mut instances, options, &mut substitution)?;
     let mut recorder = Recorder::new(out, &plan.recording.columns, step)?;
     if capture {
         // The rows at every step and the start, and one where an FMU ends the run; a longer
@@ -330,6 +364,7 @@ fn run_capturing<W: Write>(
         substeps: control.as_ref().map_or(0, |c| c.substeps),
         ended,
         unit_conversions: conversions,
+        substitution,
     };
     Ok((summary, recorder.take_recorded()))
 }

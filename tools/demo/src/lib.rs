@@ -80,6 +80,9 @@ pub struct DemoOptions {
     pub paper_only: bool,
     /// Every run's `INSTANCE.NAME=VALUE` overrides, after the protocol's own.
     pub params: Vec<String>,
+    /// Another lab's controller FMU in the treadmill's `controller`, under its name mapping
+    /// (`--controller`, `legsim_cosim::Substitute`); `None`: the package's own.
+    pub controller: Option<legsim_cosim::Substitute>,
 }
 
 /// Where the `results_<run>.csv` files come from.
@@ -113,6 +116,7 @@ impl DemoOptions {
             average_last: 15,
             paper_only: false,
             params: vec![],
+            controller: None,
         }
     }
 
@@ -648,7 +652,7 @@ fn analyse_runs(
 
 #[derive(Serialize)]
 struct SummaryFile<'a> {
-    metadata: Metadata,
+    metadata: Metadata<'a>,
     sets: &'a Summaries,
     /// The runs with a feature beyond the paper ([`beyond`]), same fields as `sets`.
     variants: &'a Summaries,
@@ -664,7 +668,7 @@ struct SummaryFile<'a> {
 }
 
 #[derive(Serialize)]
-struct Metadata {
+struct Metadata<'a> {
     tool: String,
     source: &'static str,
     sets: Vec<String>,
@@ -687,6 +691,9 @@ struct Metadata {
     normative_reference: report::NormativeReference,
     /// The package the runs were simulated from (absent with existing results).
     package: Option<PackageUsed>,
+    /// Another lab's controller in the package's `controller` (`--controller`): its FMU and
+    /// the contract's names it was run under.
+    controller: Option<&'a legsim_cosim::Substitute>,
 }
 
 /// Which system the runs co-simulated: the FMUs and parameter sets a result came from.
@@ -754,6 +761,7 @@ fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analysis) -> Res
             params: options.params.clone(),
             normative_reference: report::normative_reference(analysis.group),
             package: package_used(&options.results)?,
+            controller: options.controller.as_ref(),
         },
         sets: &analysis.summaries,
         variants: &analysis.variants,
@@ -890,6 +898,7 @@ mod tests {
             results: Results::Existing,
             paper_only: false,
             params: vec![],
+            controller: None,
         };
         run(&options).unwrap();
         let json: serde_json::Value = serde_json::from_str(

@@ -193,6 +193,7 @@ fn run_options(
         echo_log: false,
         rollback: None,
         keep_units: false,
+        substitute: None,
     }
 }
 
@@ -241,13 +242,14 @@ fn warm_up(
     run: &Run,
     options: &DemoOptions,
 ) -> Result<Option<f64>> {
-    let warm = run_options(
+    let mut warm = run_options(
         &run.set,
         subject::WARM_UP_STRIDES,
         subject::OWN_STRIDE,
         &run.extra,
         &options.params,
     );
+    warm.substitute = options.controller.clone();
     let (walked, rows) = legsim_cosim::run_recorded(package, &warm, std::io::sink())
         .with_context(|| format!("warm-up walk of {}", run.name))?;
     // A warm-up the subject did not finish says nothing about its stride.
@@ -258,7 +260,7 @@ fn warm_up(
 }
 
 /// The stride a run's warm-up would measure, when it is on record: a set's adapted run on the
-/// demo's own package and protocol (no `--param`, which could change the walk).
+/// demo's own package, controller and protocol (no `--param`, which could change the walk).
 fn recorded_stride(run: &Run, options: &DemoOptions) -> Option<f64> {
     let own_package = matches!(
         options.results,
@@ -267,6 +269,7 @@ fn recorded_stride(run: &Run, options: &DemoOptions) -> Option<f64> {
     let on_record = run.exposure == Exposure::Adapted
         && run.variant.is_none()
         && options.params.is_empty()
+        && options.controller.is_none()
         && own_package;
     on_record
         .then(|| prosthesis_plant::amputee::adapted_stride(&run.set))
@@ -314,13 +317,14 @@ fn simulate(
         run.set,
         csv.display()
     );
-    let options_of_run = run_options(
+    let mut options_of_run = run_options(
         &run.set,
         strides,
         stride_period,
         &run.extra,
         &options.params,
     );
+    options_of_run.substitute = options.controller.clone();
     // Through a temporary file: a failed run leaves an earlier results CSV as it was (the
     // error says where the rows so far are).
     let (summary, rows) = legsim_cosim::run_to_output_recorded(package, &options_of_run, &csv)

@@ -103,6 +103,13 @@ impl NameMapping {
         self.entries.is_empty()
     }
 
+    /// Each contract name and the FMU's variable name for it, in the contract names' order.
+    pub fn pairs(&self) -> impl Iterator<Item = (&str, &str)> {
+        self.entries
+            .iter()
+            .map(|(contract, (fmu, _))| (contract.as_str(), fmu.as_str()))
+    }
+
     /// Checks every entry against `d` (so a wrong one is refused before the FMU runs, also if
     /// the device never uses it), that no two contract names share one FMU variable, counting
     /// the `connected` signals the device reaches by their own names, and that every FMU input

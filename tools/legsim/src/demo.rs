@@ -51,11 +51,13 @@ pub struct Args {
     /// and adapted, the controller's stride period synchronised with the subject's by a warm-up).
     #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
     pub params: Vec<String>,
+    #[command(flatten)]
+    pub partner: crate::run::PartnerArgs,
 }
 
 impl Args {
-    fn options(&self) -> DemoOptions {
-        DemoOptions {
+    fn options(&self) -> Result<DemoOptions> {
+        Ok(DemoOptions {
             out: self.out.clone(),
             sets: self.set.clone(),
             strides: self.strides,
@@ -73,13 +75,15 @@ impl Args {
             },
             paper_only: self.paper_only,
             params: self.params.clone(),
-        }
+            controller: self.partner.substitute()?,
+        })
     }
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let options = args.options();
+    let options = args.options()?;
     let mut paths = legsim_demo::paths(&options);
+    args.partner.inputs(&mut paths);
     // A --system directory is read while the demo writes into --out; `--ssp` is among the
     // demo's inputs already (never one of its outputs).
     if let (Results::Simulate { packed: true, .. }, Some(system)) = (&options.results, &args.system)

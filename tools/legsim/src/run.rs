@@ -59,10 +59,88 @@ pub struct Args {
     /// connection between different quantities.
     #[arg(long)]
     pub no_unit_conversion: bool,
+    #[command(flatten)]
+    pub partner: PartnerArgs,
 }
 
-fn options(args: &Args) -> RunOptions {
-    RunOptions {
+/// Another lab's controller FMU in the system's `controller` (tools/cosim/README.md, "Another
+/// FMU in a component's place"), under the device's name mapping.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct PartnerArgs {
+    /// Run this controller FMU in the place of the system's `controller` component: the system
+    /// keeps the contract's names (connections, parameter sets, --param, --record, the CSV's
+    /// columns); --mapping / --map say what the FMU calls them, its units are converted.
+    #[arg(long, value_name = "FILE.fmu")]
+    pub controller: Option<PathBuf>,
+    /// The controller's names for the contract's: a TOML table `contract_name = "FMU_NAME"`
+    /// (the file `legsim device --mapping` takes).
+    #[arg(long, value_name = "FILE.toml", requires = "controller")]
+    pub mapping: Option<PathBuf>,
+    /// One contract name's FMU name, CONTRACT=FMU_NAME (repeatable; after --mapping).
+    #[arg(
+        long = "map",
+        value_name = "CONTRACT=FMU_NAME",
+        requires = "controller"
+    )]
+    pub map: Vec<String>,
+}
+
+impl PartnerArgs {
+    /// The controller FMU and the mapping file among a command's inputs (the output rule).
+    pub fn inputs(&self, paths: &mut Paths) {
+        if let Some(fmu) = &self.controller {
+            paths.input("--controller", fmu);
+        }
+        if let Some(file) = &self.mapping {
+            paths.input("--mapping", file);
+        }
+    }
+
+    /// The substitute of `--controller`, its mapping read and checked against its
+    /// modelDescription as the device checks it; `None` without `--controller`.
+    pub fn substitute(&self) -> anyhow::Result<Option<legsim_cosim::Substitute>> {
+        use anyhow::Context;
+        let Some(fmu) = &self.controller else {
+            return Ok(None);
+        };
+        let mut mapping = legsim_device::mapping::NameMapping::default();
+        if let Some(file) = &self.mapping {
+            mapping.insert_file(file)?;
+        }
+        for entry in &self.map {
+            mapping.insert_option(entry)?;
+        }
+        let description = legsim_import::Fmu::open(fmu)
+            .with_context(|| format!("--controller {}", fmu.display()))?
+            .description
+            .clone();
+        mapping
+            .check(&description, &CONTRACT_SIGNALS)
+            .with_context(|| format!("--controller {}", fmu.display()))?;
+        Ok(Some(legsim_cosim::Substitute {
+            component: "controller".to_owned(),
+            fmu: fmu.clone(),
+            names: mapping
+                .pairs()
+                .map(|(c, f)| (c.to_owned(), f.to_owned()))
+                .collect(),
+            // docs/CONTRACT.md: thigh_angle is read with phase_mode = 1 only.
+            optional: vec!["thigh_angle".to_owned()],
+        }))
+    }
+}
+
+/// The controller's signals the treadmill connects (docs/CONTRACT.md, ImpedanceController).
+const CONTRACT_SIGNALS: [&str; 5] = [
+    "ankle_angle",
+    "ankle_velocity",
+    "heel_force",
+    "thigh_angle",
+    "ankle_torque",
+];
+
+fn options(args: &Args) -> anyhow::Result<RunOptions> {
+    Ok(RunOptions {
         stop_time: args.stop_time,
         step: args.step,
         params: args.params.clone(),
@@ -73,7 +151,8 @@ fn options(args: &Args) -> RunOptions {
         echo_log: args.verbose,
         rollback: rollback(args),
         keep_units: args.no_unit_conversion,
-    }
+        substitute: args.partner.substitute()?,
+    })
 }
 
 /// `--rollback`, or implied by `--coupling-tolerance` or `--min-step`.
@@ -98,6 +177,7 @@ fn opensim_stem(out: &Path) -> String {
 fn run_paths(args: &Args) -> Paths {
     let mut paths = Paths::new();
     paths.input("the system", &args.system);
+    args.partner.inputs(&mut paths);
     let Some(out) = &args.out else {
         return paths;
     };
@@ -120,7 +200,7 @@ fn run_paths(args: &Args) -> Paths {
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let options = options(&args);
+    let options = options(&args)?;
     legsim_cosim::check_options(&options)?;
     run_paths(&args).check()?;
     let package = Package::open(&args.system)?;
@@ -131,8 +211,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         Some(path) => legsim_cosim::run_to_output(&package, &options, path)?,
         None => legsim_cosim::run(&package, &options, std::io::stdout().lock())?,
     };
-    for conversion in &summary.unit_conversions {
-        eprintln!("legsim run: {conversion}");
+    for line in summary.unit_conversions.iter().chain(&summary.substitution) {
+        eprintln!("legsim run: {line}");
     }
     if let Some(ended) = &summary.ended {
         eprintln!("legsim run: {ended}, before the stop time; the rows up to it are kept");

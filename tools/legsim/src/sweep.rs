@@ -74,6 +74,8 @@ pub struct RunArgs {
     /// Fixed override for every run, INSTANCE.NAME=VALUE (applied before the grid's values).
     #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
     pub params: Vec<String>,
+    #[command(flatten)]
+    pub partner: crate::run::PartnerArgs,
     /// Apply the parameter bindings whose ssv:ParameterSet has this name.
     #[arg(long, value_name = "NAME")]
     pub parameter_set: Option<String>,
@@ -129,7 +131,9 @@ fn run_sweep(args: RunArgs) -> Result<()> {
     let Some(out) = args.out else {
         bail!("--out RUNS.csv is required");
     };
-    sweep_paths(&system, &out, args.parquet.as_deref(), args.plot.as_deref()).check()?;
+    let mut paths = sweep_paths(&system, &out, args.parquet.as_deref(), args.plot.as_deref());
+    args.partner.inputs(&mut paths);
+    paths.check()?;
     // The analysis would quietly average one stride for 0; the demo refuses it too.
     if args.average_last == 0 {
         bail!("--average-last 0: the metrics average at least 1 stride");
@@ -158,6 +162,7 @@ fn run_sweep(args: RunArgs) -> Result<()> {
         echo_log: false,
         rollback: None,
         keep_units: false,
+        substitute: args.partner.substitute()?,
     };
     legsim_cosim::check_options(&base)?;
     let package = legsim_cosim::Package::open(&system)

@@ -59,6 +59,8 @@ pub struct Args {
     /// Fixed override for every run, INSTANCE.NAME=VALUE (applied before the tuned values).
     #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
     pub params: Vec<String>,
+    #[command(flatten)]
+    pub partner: crate::run::PartnerArgs,
     /// Apply the parameter bindings whose ssv:ParameterSet has this name.
     #[arg(long, value_name = "NAME")]
     pub parameter_set: Option<String>,
@@ -169,6 +171,7 @@ fn target(args: &Args) -> Result<Target> {
 fn tune_paths(args: &Args, tune: &Tune) -> legsim_cosim::output::Paths {
     let mut paths = legsim_cosim::output::Paths::new();
     paths.input("the system", &args.system);
+    args.partner.inputs(&mut paths);
     if let Some(reference) = &args.reference {
         paths.input("--reference", reference);
     }
@@ -204,6 +207,7 @@ pub fn run(args: Args) -> Result<()> {
             echo_log: false,
             rollback: None,
             keep_units: false,
+            substitute: args.partner.substitute()?,
         },
         average_last: args.average_last,
         max_iters: args.max_iters,

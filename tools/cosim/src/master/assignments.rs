@@ -9,6 +9,7 @@ use legsim_import::{ModelDescription, ModelVariable};
 use super::RunOptions;
 use super::buffers::{Kind, kind_of};
 use super::members::{Member, member_index, open_members};
+use super::stages::unit_conversion;
 use crate::params::{self, Assignment};
 use crate::ssp::{Package, ParameterValue, SystemStructure};
 use legsim_import::component::Instance;
@@ -71,7 +72,7 @@ pub fn check_assignments_with(
     extra: &[String],
     option: &str,
 ) -> Result<()> {
-    let members = open_members(package)?;
+    let members = open_members(package, options.substitute.as_ref())?;
     let set = options.parameter_set.as_deref();
     let mut all = assignments(&package.structure, options)?;
     all.extend(params::override_assignments_as(
@@ -82,16 +83,25 @@ pub fn check_assignments_with(
     )?);
     for a in &all {
         let m = member_index(&members, &a.instance).with_context(|| a.origin.clone())?;
-        settable(&members[m], a)?;
+        if !skipped(&members[m], a) {
+            settable(&members[m], a)?;
+        }
     }
     Ok(())
+}
+
+/// Whether `a` is a binding's parameter that the FMU in its component's place lacks: not set
+/// (the binding was written for the FMU it replaces). A `--param` is never skipped.
+fn skipped(member: &Member, a: &Assignment) -> bool {
+    let from_binding = a.raw.is_none();
+    member.substitute.is_some() && from_binding && member.variable(&a.variable).is_err()
 }
 
 /// The variable `a` sets, if it can be set to `a`'s value.
 fn settable<'m>(member: &'m Member, a: &Assignment) -> Result<(Kind, &'m ModelVariable)> {
     let context = || format!("{}: {}.{}", a.origin, a.instance, a.variable);
     let d = member.description();
-    let Some(index) = d.variable_index(&a.variable) else {
+    let Some(index) = d.variable_index(member.fmu_name(&a.variable)) else {
         bail!(
             "{}: instance {} ({}) has no variable {:?}; its parameters and inputs are: {}",
             context(),
@@ -139,12 +149,41 @@ fn settable_names(d: &ModelDescription) -> String {
     }
 }
 
-fn apply_assignment(member: &Member, instance: &mut Instance, a: &Assignment) -> Result<()> {
+fn apply_assignment(
+    member: &Member,
+    instance: &mut Instance,
+    a: &Assignment,
+    convert_units: bool,
+    notes: &mut Vec<String>,
+) -> Result<()> {
     let context = || format!("{}: {}.{}", a.origin, a.instance, a.variable);
     let (kind, var) = settable(member, a)?;
     let vr = [var.value_reference];
+    // A substitute's value in the unit of the FMU it replaces, converted into its own.
+    let conversion = match (kind, member.replaced_variable(&a.variable), convert_units) {
+        (Kind::Real, Some(replaced), true) => {
+            unit_conversion(replaced, (var, member.description())).with_context(context)?
+        }
+        _ => None,
+    };
     match kind {
-        Kind::Real => instance.set_real(&vr, &[real_value(a).with_context(context)?]),
+        Kind::Real => {
+            let value = real_value(a).with_context(context)?;
+            let value = match conversion {
+                Some(linear) => {
+                    notes.push(format!(
+                        "{}: {value} {} set as {} {}",
+                        context(),
+                        replaced_unit(member, &a.variable),
+                        linear.apply(value),
+                        var.unit.as_deref().unwrap_or("")
+                    ));
+                    linear.apply(value)
+                }
+                None => value,
+            };
+            instance.set_real(&vr, &[value])
+        }
         Kind::Int => instance.set_integer(&vr, &[integer_value(a).with_context(context)?]),
         Kind::Bool => {
             instance.set_boolean(&vr, &[i32::from(boolean_value(a).with_context(context)?)])
@@ -164,16 +203,45 @@ fn assignments(system: &SystemStructure, options: &RunOptions) -> Result<Vec<Ass
     Ok(assignments)
 }
 
-/// Sets every assignment of `options` in its instance (before initialization).
+/// The unit of the system's variable `name` in the FMU a substitute replaces.
+fn replaced_unit<'m>(member: &'m Member, name: &str) -> &'m str {
+    member
+        .replaced_variable(name)
+        .and_then(|(v, _)| v.unit.as_deref())
+        .unwrap_or("")
+}
+
+/// Sets every assignment of `options` in its instance (before initialization); what a
+/// substitute changed goes to `notes`.
 pub(super) fn apply_assignments(
     system: &SystemStructure,
     members: &[Member],
     instances: &mut [Instance],
     options: &RunOptions,
+    notes: &mut Vec<String>,
 ) -> Result<()> {
+    let mut not_set: Vec<String> = Vec::new();
     for a in &assignments(system, options)? {
         let m = member_index(members, &a.instance).with_context(|| a.origin.clone())?;
-        apply_assignment(&members[m], &mut instances[m], a)?;
+        if skipped(&members[m], a) {
+            not_set.push(format!("{}.{}", a.instance, a.variable));
+            continue;
+        }
+        apply_assignment(
+            &members[m],
+            &mut instances[m],
+            a,
+            !options.keep_units,
+            notes,
+        )?;
+    }
+    if !not_set.is_empty() {
+        not_set.dedup();
+        notes.push(format!(
+            "not set (a binding's parameters the FMU in the component's place does not have; \
+             its own values stand): {}",
+            not_set.join(", ")
+        ));
     }
     Ok(())
 }

@@ -7,8 +7,9 @@ use legsim_import::CallError;
 
 use super::buffers::{Buffers, Kind, Slot, kind_of};
 use super::members::{Member, member_index};
-use super::stages::{Link, Stage};
+use super::stages::{Link, Stage, unit_conversion};
 use crate::recorder::Cell;
+use crate::ssp::LinearTransformation;
 use legsim_import::component::Instance;
 
 /// Where a recorded column's value is after the coupling at `t`.
@@ -25,6 +26,9 @@ pub(super) struct Recording {
     pub(super) columns: Vec<String>,
     buffers: Vec<Buffers>,
     sources: Vec<Source>,
+    /// Per column, the conversion of a substitute's value into the unit of the FMU it replaces
+    /// (the column is the system's variable, in the system's unit).
+    units: Vec<Option<LinearTransformation>>,
 }
 
 fn default_columns(members: &[Member]) -> Vec<String> {
@@ -35,7 +39,7 @@ fn default_columns(members: &[Member]) -> Vec<String> {
                 .variables
                 .iter()
                 .filter(|v| v.causality == Causality::Output)
-                .map(move |v| format!("{}.{}", m.name, v.name))
+                .map(move |v| format!("{}.{}", m.name, m.system_name(&v.name)))
         })
         .collect()
 }
@@ -90,11 +94,13 @@ pub(super) struct Reuse<'a> {
     pub(super) stages: &'a [Stage],
 }
 
-/// The recording of `record` (`None`: every output of every component).
+/// The recording of `record` (`None`: every output of every component); a substitute's
+/// values converted into the units of the FMU it replaces unless `keep_units`.
 pub(super) fn build_recording(
     members: &[Member],
     record: Option<&[String]>,
     reuse: &Reuse,
+    keep_units: bool,
 ) -> Result<Recording> {
     let requested = match record {
         Some(r) => r.to_vec(),
@@ -102,6 +108,7 @@ pub(super) fn build_recording(
     };
     let mut buffers: Vec<Buffers> = members.iter().map(|_| Buffers::default()).collect();
     let mut sources = Vec::new();
+    let mut units = Vec::new();
     let mut columns = Vec::with_capacity(requested.len());
     for column in &requested {
         let (m, variable) = record_target(members, column)?;
@@ -114,11 +121,20 @@ pub(super) fn build_recording(
         let source = stage_source(m, kind, var.value_reference, reuse, members)
             .unwrap_or_else(|| Source::Own(m, buffers[m].slot(kind, var.value_reference)));
         sources.push(source);
+        let unit = match (kind, members[m].replaced_variable(variable), keep_units) {
+            (Kind::Real, Some(replaced), false) => {
+                unit_conversion((var, members[m].description()), replaced)
+                    .with_context(|| format!("--record {column:?}"))?
+            }
+            _ => None,
+        };
+        units.push(unit);
     }
     Ok(Recording {
         columns,
         buffers,
         sources,
+        units,
     })
 }
 
@@ -151,9 +167,15 @@ impl Recording {
     /// The row's cells in column order.
     #[inline]
     pub(super) fn values<'a>(&'a self, stages: &'a [Stage]) -> impl Iterator<Item = Cell<'a>> + 'a {
-        self.sources.iter().map(move |&source| match source {
+        let cells = self.sources.iter().map(move |&source| match source {
             Source::Own(m, slot) => self.buffers[m].value(slot),
             Source::Stage(s, m, slot) => stages[s].reads[m].value(slot),
-        })
+        });
+        cells
+            .zip(&self.units)
+            .map(|(cell, unit)| match (cell, unit) {
+                (Cell::Number(v), Some(linear)) => Cell::Number(linear.apply(v)),
+                (cell, _) => cell,
+            })
     }
 }

@@ -94,6 +94,7 @@ pub(super) fn resolve_links(
     system: &SystemStructure,
     members: &[Member],
     convert_units: bool,
+    notes: &mut Vec<String>,
 ) -> Result<Vec<Link>> {
     let mut links = Vec::new();
     for c in &system.connections {
@@ -120,6 +121,15 @@ pub(super) fn resolve_links(
         };
         let from = member_index(members, start).with_context(context)?;
         let to = member_index(members, end).with_context(context)?;
+        // A substitute without one of its optional variables: the connection is left out.
+        let lacks = |m: &Member, name: &str| m.is_optional(name) && m.variable(name).is_err();
+        if lacks(&members[from], &c.start.connector) || lacks(&members[to], &c.end.connector) {
+            notes.push(format!(
+                "{}: left out (the FMU in the component's place has no such optional variable)",
+                context()
+            ));
+            continue;
+        }
         let (output, out_var) = members[from]
             .variable(&c.start.connector)
             .with_context(context)?;
@@ -159,6 +169,7 @@ pub(super) fn resolve_links(
             .with_context(context)?,
             _ => None,
         };
+
         links.push(Link {
             from,
             output,
