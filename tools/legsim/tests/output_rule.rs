@@ -186,6 +186,30 @@ fn cases(i: &Inputs) -> Vec<Case> {
             Box::new(move |o| with(&["run", &f, "--step", "0.1"], "--out", o))
         }),
         case(
+            "run --controller",
+            "--out",
+            vec![i.controller.clone(), i.file("mapping.toml")],
+            {
+                let (t, c, m) = (treadmill.clone(), controller.clone(), mapping.clone());
+                Box::new(move |o| {
+                    with(
+                        &[
+                            "run",
+                            &t,
+                            "--stop-time",
+                            "0.01",
+                            "--controller",
+                            &c,
+                            "--mapping",
+                            &m,
+                        ],
+                        "--out",
+                        o,
+                    )
+                })
+            },
+        ),
+        case(
             "run --opensim",
             "--opensim",
             vec![i.system.path().join("resources")],
