@@ -248,22 +248,12 @@ pub fn run(args: Args) -> Result<()> {
         best.objective, best.index
     );
     for (b, v) in tune.bounds.iter().zip(&best.params) {
-        // Within a millionth of the range of a bound: the bound, not the objective, stopped it
-        // (a search stopped there is no interior optimum, whatever the solver says).
-        let near = 1e-6 * (b.hi - b.lo);
-        let on = if (v - b.lo).abs() <= near {
+        let on = b.active(*v).map_or_else(String::new, |(side, limit)| {
             format!(
-                "  (on its lower bound {}: the optimum may lie beyond it)",
-                b.lo
+                "  (on its {} bound {limit}: the optimum may lie beyond it; widen --tune)",
+                side.name()
             )
-        } else if (v - b.hi).abs() <= near {
-            format!(
-                "  (on its upper bound {}: the optimum may lie beyond it)",
-                b.hi
-            )
-        } else {
-            String::new()
-        };
+        });
         println!("  {} = {v}{on}", b.name);
     }
     for (name, v) in tune.target.term_names().iter().zip(&best.terms) {

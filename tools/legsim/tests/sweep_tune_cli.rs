@@ -551,6 +551,20 @@ fn a_tuned_value_on_its_bound_is_reported() {
         !stdout.contains("controller.beta = 0.6000000000000001  (on"),
         "{stdout}"
     );
+    // tune.json names it too (issue 33, item 4).
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tune.json")).unwrap()).unwrap();
+    let active = json["active_bounds"].as_array().unwrap();
+    assert!(
+        active
+            .iter()
+            .any(|a| a["name"] == "controller.alpha" && a["bound"] == "upper" && a["limit"] == 1.0),
+        "{active:?}"
+    );
+    assert!(
+        !active.iter().any(|a| a["name"] == "controller.beta"),
+        "{active:?}"
+    );
 }
 
 /// One protocol (issue 33, item 2): a one-point sweep of set B on the demo's own treadmill

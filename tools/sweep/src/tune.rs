@@ -58,6 +58,38 @@ pub struct Bound {
     pub start: Option<f64>,
 }
 
+/// Which bound a tuned value sits on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    Lower,
+    Upper,
+}
+
+impl Side {
+    /// `lower` or `upper`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Lower => "lower",
+            Side::Upper => "upper",
+        }
+    }
+}
+
+impl Bound {
+    /// The bound `value` is on, within a millionth of the range: there the bound, not the
+    /// objective, stopped the search (no interior optimum, whatever the solver says).
+    pub fn active(&self, value: f64) -> Option<(Side, f64)> {
+        let near = 1e-6 * (self.hi - self.lo);
+        if (value - self.lo).abs() <= near {
+            Some((Side::Lower, self.lo))
+        } else if (value - self.hi).abs() <= near {
+            Some((Side::Upper, self.hi))
+        } else {
+            None
+        }
+    }
+}
+
 impl FromStr for Bound {
     type Err = anyhow::Error;
 

@@ -159,6 +159,21 @@ pub fn write_tuned_sets(
         .collect()
 }
 
+/// The tuned values of `params` on a bound of `tune`: name, value, which bound and its limit.
+fn active_bounds(tune: &Tune, params: &[f64]) -> Vec<serde_json::Value> {
+    tune.bounds
+        .iter()
+        .zip(params)
+        .filter_map(|(b, v)| {
+            let (side, limit) = b.active(*v)?;
+            Some(
+                serde_json::json!({"name": b.name, "value": v, "bound": side.name(),
+                "limit": limit}),
+            )
+        })
+        .collect()
+}
+
 /// `tune.json`: the system, the target and its objective, the bounds, the best evaluation
 /// and the history of the objective.
 pub fn tune_json(tune: &Tune, report: &TuneReport) -> serde_json::Value {
@@ -187,6 +202,8 @@ pub fn tune_json(tune: &Tune, report: &TuneReport) -> serde_json::Value {
         "system": tune.system.display().to_string(),
         "target": target_json(&tune.target),
         "bounds": bounds,
+        // The tuned values the search left on a bound (within a millionth of its range).
+        "active_bounds": active_bounds(tune, &best.params),
         "best": {
             "evaluation": best.index,
             "objective": best.objective,
