@@ -116,7 +116,8 @@ impl<W: Write> Recorder<W> {
             .chain(columns.iter().cloned())
             .collect();
         self.captured = Some(Recorded {
-            columns: vec![Vec::with_capacity(rows); names.len()],
+            // Each its own room (`vec![v; n]` clones `v`, and a clone keeps no capacity).
+            columns: (0..names.len()).map(|_| Vec::with_capacity(rows)).collect(),
             names,
             text_column: None,
         });
@@ -487,7 +488,7 @@ mod tests {
         let recorded = {
             let mut r = Recorder::new(&mut buf, &columns, 1e-3)
                 .unwrap()
-                .capturing(&columns, 1);
+                .capturing(&columns, 64);
             for (n, v) in values.iter().enumerate() {
                 let cells = [Cell::Number(*v), Cell::Text("a, \"b\""), Cell::Number(-v)];
                 r.row_cells(n as f64 * 1e-3, cells.into_iter()).unwrap();
@@ -515,6 +516,8 @@ mod tests {
         }
         assert_eq!(rows, values.len());
         assert!(recorded.columns.iter().all(|c| c.len() == rows));
+        // Every column had its room from the start (none grew by copying).
+        assert!(recorded.columns.iter().all(|c| c.capacity() >= 64));
     }
 
     /// A disk that fills after `room` bytes: it takes what fits, then fails.
