@@ -370,10 +370,11 @@ LIBCOSIM_COLUMNS = ["plant.ankle_angle", "plant.ankle_velocity", "plant.heel_for
                     "controller.stride_period", "plant.stride_period"]
 
 
-def run_libcosim(ssp, steps):
+def run_libcosim(ssp, steps, columns=LIBCOSIM_COLUMNS):
     """libcosim on the .ssp itself (cosim_ssp_execution_create; step from the OSP
-    FixedStepAlgorithm baseStepSize). A last-value observer read after every step gives, at
-    sample i, the values after the step to t = (i + 1) h."""
+    FixedStepAlgorithm baseStepSize): `columns` (INSTANCE.VARIABLE) as arrays. A last-value
+    observer read after every step gives, at sample i, the values after the step to
+    t = (i + 1) h."""
     lc = pytest.importorskip("libcosimpy.CosimExecution")
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -385,14 +386,14 @@ def run_libcosim(ssp, steps):
     index = {i.name.decode(): i.index for i in execution.slave_infos()}
     refs = {n: {v.name.decode(): v.reference for v in execution.slave_variables(i)}
             for n, i in index.items()}
-    cols = [c.split(".", 1) for c in LIBCOSIM_COLUMNS]
+    cols = [c.split(".", 1) for c in columns]
     rows = []
     for _ in range(steps):
         assert execution.step()
         rows.append([observer.last_real_values(index[i], [refs[i][v]])[0] for i, v in cols])
     assert execution.status().current_time == int(round(steps * STEP * 1e9))
     data = np.array(rows)
-    return {c: data[:, k] for k, c in enumerate(LIBCOSIM_COLUMNS)}
+    return {c: data[:, k] for k, c in enumerate(columns)}
 
 
 def libcosim_and_legsim(legsim, treadmill_ssp, tmp_path):

@@ -175,37 +175,26 @@ def test_a_controller_in_degrees_through_linear_transformations_equals_the_si_ru
 
 
 def test_libcosim_applies_the_same_transformation(legsim, systems, read_results, tmp_path):
-    lc = pytest.importorskip("libcosimpy.CosimExecution")
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimObserver import CosimObserver
+    pytest.importorskip("libcosimpy.CosimExecution")
+    from test_master_crosscheck import run_libcosim
 
     _, degrees = systems
-    ours = run(legsim, degrees, tmp_path / "degrees.csv", read_results,
-               "--record", "controller.AnkleAngle,plant.ankle_torque,plant.ankle_angle")
-    log_output_level(CosimLogLevel.ERROR)
-    execution = lc.CosimExecution.from_ssp_file(str(degrees))
-    observer = CosimObserver.create_last_value()
-    execution.add_observer(observer)
-    index = {i.name.decode(): i.index for i in execution.slave_infos()}
-    refs = {n: {v.name.decode(): v.reference for v in execution.slave_variables(i)}
-            for n, i in index.items()}
     # The inputs as set (the transformed angle, the torque the controller commanded) and an
     # output of the plant.
-    columns = [("controller", "AnkleAngle"), ("plant", "ankle_torque"), ("plant", "ankle_angle")]
-    rows = []
-    for _ in range(int(round(STOP / STEP))):
-        assert execution.step()
-        rows.append([observer.last_real_values(index[i], [refs[i][v]])[0] for i, v in columns])
-    theirs = np.array(rows)
+    columns = ["controller.AnkleAngle", "plant.ankle_torque", "plant.ankle_angle"]
+    ours = run(legsim, degrees, tmp_path / "degrees.csv", read_results,
+               "--record", ",".join(columns))
+    theirs = run_libcosim(degrees, int(round(STOP / STEP)), columns)
     # libcosim's sample i holds the outputs after its step to (i + 1) h, legsim's row i + 1, and
     # the inputs as set before it, legsim's row i (test_master_crosscheck.py, Jacobi).
-    expected = [ours["controller.AnkleAngle"][:-1], ours["plant.ankle_torque"][:-1],
-                ours["plant.ankle_angle"][1:]]
-    for k, x in enumerate(expected):
+    expected = {"controller.AnkleAngle": ours["controller.AnkleAngle"][:-1],
+                "plant.ankle_torque": ours["plant.ankle_torque"][:-1],
+                "plant.ankle_angle": ours["plant.ankle_angle"][1:]}
+    for column, x in expected.items():
         scale = max(1.0, float(np.max(np.abs(x))))
-        err = float(np.max(np.abs(theirs[:, k] - x)))
-        print(f"libcosim {'.'.join(columns[k])}: {err:.3g} of {scale:.4g}")
-        assert err <= 1e-9 * scale, (columns[k], err, scale)
+        err = float(np.max(np.abs(theirs[column] - x)))
+        print(f"libcosim {column}: {err:.3g} of {scale:.4g}")
+        assert err <= 1e-9 * scale, (column, err, scale)
 
 
 PLAIN = [
@@ -365,7 +354,8 @@ def test_a_partner_controller_in_the_treadmill_under_the_contracts_names(
     assert bad.returncode != 0 and "k[0]" in bad.stderr, bad.stderr
 
 
-def test_the_demo_with_the_partner_reproduces_set_b(legsim, partner_fmu, tmp_path):
+def test_the_demo_with_the_partner_reproduces_set_b(legsim, partner_fmu, read_results,
+                                                    tmp_path):
     """`legsim demo --controller`: on the prescribed limb the partner's set B equals the
     shipped controller's to 1e-9 of each signal's range (measured 2.4e-13; push-off power
     180.19805206295817 W against ...806). On the neuromuscular subject the two runs part from
@@ -383,16 +373,9 @@ def test_the_demo_with_the_partner_reproduces_set_b(legsim, partner_fmu, tmp_pat
                    cwd=ROOT)
     subprocess.run([str(legsim), *common, "--out", str(theirs), "--controller", str(partner_fmu),
                     "--mapping", str(mapping)], check=True, capture_output=True, cwd=ROOT)
-    import csv
     import json
 
-    def read(path):
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-        data = np.array([[float(x) for x in r] for r in rows[1:]])
-        return {c: data[:, i] for i, c in enumerate(rows[0])}
-
-    a, b = read(ours / "results_B.csv"), read(theirs / "results_B.csv")
+    a, b = read_results(ours / "results_B.csv"), read_results(theirs / "results_B.csv")
     assert len(a["time"]) == len(b["time"])
     shared = [c for c in a if c in b]
     assert len(shared) >= len(a) - 3  # the partner lacks the three condition flags

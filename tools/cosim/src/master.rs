@@ -130,8 +130,8 @@ pub struct RunSummary {
     pub substeps: u64,
     /// The FMU that asked to end the run before the stop time, if one did.
     pub ended: Option<Ended>,
-    /// The connections whose values were converted between units, as
-    /// `from.output [unit] -> to.input [unit]: x factor + offset`.
+    /// The connections between different units and the transformation their values went
+    /// through, as `from.output -> to.input [unit] -> [unit]: x factor + offset`.
     pub unit_conversions: Vec<String>,
     /// What the substitute FMU changed ([`Substitute`]): parameters not set, connections left
     /// out, values converted.

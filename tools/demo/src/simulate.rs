@@ -165,13 +165,15 @@ pub fn run_sets(ssp: &Path, options: &DemoOptions) -> Result<BTreeMap<String, Si
 }
 
 /// The protocol is passed explicitly so that the demo is the paper's experiment whatever the
-/// SSD's own defaults are; `extra` are a run's own overrides, `user` the demo's `--param`.
+/// SSD's own defaults are; `extra` are a run's own overrides, `user` the demo's `--param`,
+/// `controller` the demo's `--controller`.
 fn run_options(
     set: &str,
     strides: usize,
     stride_period: f64,
     extra: &[String],
     user: &[String],
+    controller: Option<&legsim_cosim::Substitute>,
 ) -> RunOptions {
     let mut params = subject_params(user);
     let protocol = Protocol {
@@ -193,7 +195,7 @@ fn run_options(
         echo_log: false,
         rollback: None,
         keep_units: false,
-        substitute: None,
+        substitute: controller.cloned(),
     }
 }
 
@@ -248,8 +250,10 @@ fn warm_up(
         subject::OWN_STRIDE,
         &run.extra,
         &options.params,
+        options.controller.as_ref(),
     );
-    warm.substitute = options.controller.clone();
+    // The stride needs the gait phase alone: the other columns would be formatted for nothing.
+    warm.record = Some(vec![subject::GAIT_PHASE.to_owned()]);
     let (walked, rows) = legsim_cosim::run_recorded(package, &warm, std::io::sink())
         .with_context(|| format!("warm-up walk of {}", run.name))?;
     // A warm-up the subject did not finish says nothing about its stride.
@@ -317,14 +321,14 @@ fn simulate(
         run.set,
         csv.display()
     );
-    let mut options_of_run = run_options(
+    let options_of_run = run_options(
         &run.set,
         strides,
         stride_period,
         &run.extra,
         &options.params,
+        options.controller.as_ref(),
     );
-    options_of_run.substitute = options.controller.clone();
     // Through a temporary file: a failed run leaves an earlier results CSV as it was (the
     // error says where the rows so far are).
     let (summary, rows) = legsim_cosim::run_to_output_recorded(package, &options_of_run, &csv)
@@ -362,7 +366,7 @@ mod tests {
     fn options_follow_the_paper_protocol() {
         let user = vec!["plant.residual_limb=0".to_owned()];
         let extra = vec!["controller.eq_blend=0.04".to_owned()];
-        let options = run_options("B", 20, STRIDE_PERIOD, &extra, &user);
+        let options = run_options("B", 20, STRIDE_PERIOD, &extra, &user, None);
         assert_eq!(options.params.last(), Some(&user[0]));
         assert_eq!(options.parameter_set.as_deref(), Some("B_tuned"));
         let stop = options.stop_time.unwrap();
@@ -386,7 +390,7 @@ mod tests {
     #[test]
     fn the_neuromuscular_subject_runs_at_its_substep_and_the_others_at_the_plants() {
         let has = |o: &RunOptions, p: &str| o.params.iter().any(|x| x == p);
-        let nm = run_options("A", 20, 1.6, &[], &["plant.subject=2".to_owned()]);
+        let nm = run_options("A", 20, 1.6, &[], &["plant.subject=2".to_owned()], None);
         assert!(has(&nm, "plant.subject=2") && has(&nm, "plant.max_substep=0.00025"));
         assert!(has(&nm, "controller.stride_period=1.6") && has(&nm, "plant.stride_period=1.6"));
         // At first exposure: the gains found with the ideal ankle, not treadmill.ssp's adapted.
@@ -395,7 +399,7 @@ mod tests {
             &nm,
             &format!("plant.gain_sol_force={}", first.sol_force)
         ));
-        let prescribed = run_options("A", 20, 1.3, &[], &["plant.subject=0".to_owned()]);
+        let prescribed = run_options("A", 20, 1.3, &[], &["plant.subject=0".to_owned()], None);
         assert!(has(&prescribed, "plant.max_substep=0.0002"));
         assert!(!has(&prescribed, "plant.subject=2"));
     }

@@ -33,6 +33,10 @@ use legsim_gait::{Columns, Table};
 use crate::simulate::{RunRecord, StrideSource};
 use neuromuscular_subject::reflex::Gains;
 
+/// The plant's gait phase, whose wraps are the prosthetic heel strikes a warm-up's stride is
+/// measured between.
+pub const GAIT_PHASE: &str = "plant.gait_phase";
+
 /// The plant's code of the neuromuscular amputee (`plant.subject`).
 pub const NEUROMUSCULAR: i64 = 2;
 
@@ -107,7 +111,7 @@ pub fn gain_params(gains: &Gains) -> Vec<String> {
 /// no stride past its settling strides.
 pub fn warm_up_stride(table: &Table) -> Result<Option<f64>> {
     let time = table.require("time")?;
-    let phase = table.require("plant.gait_phase")?;
+    let phase = table.require(GAIT_PHASE)?;
     Ok(legsim_subject::walk::synchronised_stride(time, phase))
 }
 

@@ -168,20 +168,16 @@ fn apply_assignment(
     };
     match kind {
         Kind::Real => {
-            let value = real_value(a).with_context(context)?;
-            let value = match conversion {
-                Some(linear) => {
-                    notes.push(format!(
-                        "{}: {value} {} set as {} {}",
-                        context(),
-                        replaced_unit(member, &a.variable),
-                        linear.apply(value),
-                        var.unit.as_deref().unwrap_or("")
-                    ));
-                    linear.apply(value)
-                }
-                None => value,
-            };
+            let given = real_value(a).with_context(context)?;
+            let value = conversion.map_or(given, |linear| linear.apply(given));
+            if conversion.is_some() {
+                notes.push(format!(
+                    "{}: {given} {} set as {value} {}",
+                    context(),
+                    replaced_unit(member, &a.variable),
+                    var.unit.as_deref().unwrap_or("")
+                ));
+            }
             instance.set_real(&vr, &[value])
         }
         Kind::Int => instance.set_integer(&vr, &[integer_value(a).with_context(context)?]),

@@ -72,14 +72,14 @@ impl Member {
     pub(super) fn variable(&self, name: &str) -> Result<(usize, &ModelVariable)> {
         let d = self.description();
         let fmu_name = self.fmu_name(name);
-        let shown = if fmu_name == name {
-            format!("{name:?}")
-        } else {
-            format!("{fmu_name:?} (the system's {name:?})")
-        };
         d.variable_index(fmu_name)
             .map(|i| (i, &d.variables[i]))
             .ok_or_else(|| {
+                let shown = if fmu_name == name {
+                    format!("{name:?}")
+                } else {
+                    format!("{fmu_name:?} (the system's {name:?})")
+                };
                 anyhow!(
                     "instance {} ({}) has no variable {shown}",
                     self.name,

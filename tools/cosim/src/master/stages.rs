@@ -220,8 +220,9 @@ pub(super) fn unit_conversion(
     Ok((linear.factor != 1.0 || linear.offset != 0.0).then_some(linear))
 }
 
-/// The links converted between units (no transformation of their own in `system`), as
-/// `from.output [unit] -> to.input [unit]: x factor + offset`.
+/// The links between different units and the transformation their values go through (the
+/// conversion, or the connection's own `ssc:LinearTransformation`), as
+/// `from.output -> to.input [unit] -> [unit]: x factor + offset`.
 pub(super) fn conversions(links: &[Link], members: &[Member]) -> Vec<String> {
     links
         .iter()
