@@ -16,6 +16,12 @@ use crate::safety::{SafeMode, SafetyConfig, SensorRanges};
 /// huge value cannot make an as-fast-as-possible run that never ends.
 const MAX_PERIODS: f64 = 1e10;
 
+/// Longest `--udp-timeout`, s.
+const MAX_UDP_TIMEOUT: f64 = 3600.0;
+
+/// Most missed periods `--on-overrun catch-up` runs late (`--max-catch-up`).
+const MAX_CATCH_UP: u64 = 1_000_000;
+
 /// `LO:HI` as two numbers (the sensor ranges).
 fn parse_range(s: &str) -> std::result::Result<(f64, f64), String> {
     let (lo, hi) = s
@@ -121,19 +127,20 @@ pub struct DeviceArgs {
     #[arg(long, value_enum)]
     pub on_overrun: Option<OverrunPolicy>,
     /// With `--on-overrun catch-up`: the most missed periods run late; a longer stall skips
-    /// [default: 100].
+    /// [default: 100; at most 1000000].
     #[arg(long, value_name = "N")]
     pub max_catch_up: Option<u64>,
     /// Log every period to this CSV (written by a separate thread).
     #[arg(long, value_name = "FILE.csv")]
     pub log: Option<PathBuf>,
-    /// Ring-buffer capacity of the log in periods [default: 65536].
+    /// Ring-buffer capacity of the log in periods [default: 65536; 16 to 4194304].
     #[arg(long, value_name = "N")]
     pub log_capacity: Option<usize>,
     /// Write the run report (timing, overruns, faults) as JSON.
     #[arg(long, value_name = "FILE.json")]
     pub report: Option<PathBuf>,
-    /// UDP with --as-fast-as-possible: how long to wait for each frame, in s [default: 1].
+    /// UDP with --as-fast-as-possible: how long to wait for each frame, in s [default: 1; at
+    /// most 3600].
     #[arg(long, value_name = "S")]
     pub udp_timeout: Option<f64>,
     /// Print the FMUs' log lines to stderr.
@@ -502,14 +509,29 @@ impl Settings {
         if !(self.stop_ramp.is_finite() && self.stop_ramp >= 0.0) {
             bail!("--stop-ramp {}: must be >= 0", self.stop_ramp);
         }
-        if !(self.udp_timeout.is_finite() && self.udp_timeout > 0.0) {
-            bail!("--udp-timeout {}: must be positive", self.udp_timeout);
-        }
-        if self.log_capacity > crate::logger::MAX_LOG_CAPACITY {
+        // An hour bounds a wait a test bench means; beyond it `Duration` would overflow (a
+        // panic, not a message, at 1e300).
+        if !(self.udp_timeout > 0.0 && self.udp_timeout <= MAX_UDP_TIMEOUT) {
             bail!(
-                "--log-capacity {}: at most {} records (about 470 MB, 70 minutes at 1 kHz)",
+                "--udp-timeout {}: expected 0 < S <= {MAX_UDP_TIMEOUT} s",
+                self.udp_timeout
+            );
+        }
+        if self.max_catch_up > MAX_CATCH_UP {
+            bail!(
+                "--max-catch-up {}: at most {MAX_CATCH_UP} periods (a stall that long is skipped: \
+                 17 minutes at 1 kHz run back to back would be no real-time loop)",
+                self.max_catch_up
+            );
+        }
+        let capacity = crate::logger::MIN_LOG_CAPACITY..=crate::logger::MAX_LOG_CAPACITY;
+        if !capacity.contains(&self.log_capacity) {
+            bail!(
+                "--log-capacity {}: expected {} to {} records (at most about 470 MB, 70 minutes \
+                 at 1 kHz)",
                 self.log_capacity,
-                crate::logger::MAX_LOG_CAPACITY
+                capacity.start(),
+                capacity.end()
             );
         }
         self.paths().check()

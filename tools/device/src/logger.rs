@@ -90,18 +90,24 @@ pub struct LogWriter {
 /// records, 70 minutes at 1 kHz; checked before anything is allocated.
 pub const MAX_LOG_CAPACITY: usize = 1 << 22;
 
+/// The fewest (`--log-capacity`): a ring of fewer records would make the loop drop a row
+/// whenever the writer thread is scheduled late by one period.
+pub const MIN_LOG_CAPACITY: usize = 16;
+
 /// Starts the writer thread: CSV rows into `path` (if any), faults to stderr. `capacity`
 /// records are preallocated. The log goes through the output rule
 /// (`legsim_cosim::output::AtomicOutput`): a temporary file beside `path`, renamed to it when
 /// the run ends (an existing log is replaced only then), or written through to a device or
 /// FIFO.
 pub fn start(path: Option<&Path>, capacity: usize) -> Result<(LogProducer, LogWriter)> {
-    if capacity > MAX_LOG_CAPACITY {
-        bail!("--log-capacity {capacity}: at most {MAX_LOG_CAPACITY} records");
+    if !(MIN_LOG_CAPACITY..=MAX_LOG_CAPACITY).contains(&capacity) {
+        bail!(
+            "--log-capacity {capacity}: expected {MIN_LOG_CAPACITY} to {MAX_LOG_CAPACITY} records"
+        );
     }
     let output = path.map(AtomicOutput::create).transpose()?;
     let (records, mut record_rx) = if output.is_some() {
-        let (tx, rx) = rtrb::RingBuffer::new(capacity.max(16));
+        let (tx, rx) = rtrb::RingBuffer::new(capacity);
         (Some(tx), Some(rx))
     } else {
         (None, None)

@@ -777,8 +777,12 @@ fn numeric_options_of_device_are_refused_by_name_or_run_bounded() {
         "--stop-ramp",
         "--ankle-angle-range",
         "--heel-force-range",
+        "--udp-timeout",
+        "--max-catch-up",
+        "--log-capacity",
     ] {
-        for value in NUMBERS {
+        for value in numbers_and_counts() {
+            let value = value.as_str();
             old_results(&report);
             let value = if option.ends_with("-range") {
                 format!("{value}:1")
@@ -816,6 +820,38 @@ fn numeric_options_of_device_are_refused_by_name_or_run_bounded() {
                 assert_untouched(&report);
             }
         }
+    }
+}
+
+/// A wait of 1e300 s over UDP panicked in `Duration::from_secs_f64` (issue 30, class 5: no
+/// abort on a number); it is refused by name, as every unbounded count of the device is.
+#[test]
+fn device_waits_and_counts_beyond_their_bounds_are_refused_by_name() {
+    let ssp = harness::treadmill_ssp();
+    let controller = ssp.parent().unwrap().join("ImpedanceController.fmu");
+    for (option, value) in [
+        ("--udp-timeout", "1e300"),
+        ("--max-catch-up", "18446744073709551615"),
+        ("--log-capacity", "0"),
+    ] {
+        let arg = format!("{option}={value}");
+        let o = legsim_within(
+            &[
+                "device",
+                "--controller",
+                p(&controller),
+                "--udp",
+                "127.0.0.1:9",
+                "--as-fast-as-possible",
+                "--duration",
+                "0.01",
+                arg.as_str(),
+            ],
+            Duration::from_secs(30),
+        );
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "legsim device {arg}: {e}");
+        assert!(names_option(&e, option), "legsim device {arg}: {e}");
     }
 }
 
