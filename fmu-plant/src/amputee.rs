@@ -342,6 +342,7 @@ impl Amputee {
         let forces = w.point_forces()[Side::Right as usize];
         let applied = ankle.drive.torque + ankle.friction.0;
         let thigh = Segment::Thigh(Side::Right);
+        let joint_torques = w.joint_torques();
         Snapshot {
             phase: self.phase(),
             ankle_angle: q[a],
@@ -372,9 +373,10 @@ impl Amputee {
             motor_voltage: physics.actuator.motor.voltage(ankle.drive.torque, u[a]),
             drive_limited: ankle.drive.limited,
             thigh_reference: 0.0,
-            hip_torque: w.joint_torques()[Side::Right as usize][Joint::Hip as usize],
+            hip_torque: joint_torques[Side::Right as usize][Joint::Hip as usize],
             hip_x: q[X],
             handrail_force: 0.0,
+            intact_joint_torques: joint_torques[Side::Left as usize],
         }
     }
 }

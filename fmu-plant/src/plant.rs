@@ -701,11 +701,11 @@ static INFO: LazyLock<ModelInfo<Plant>> = LazyLock::new(|| {
             .description("vertical contact force at the intact foot's heel point (subject = 2; 0 otherwise)"),
         output("intact_ball_force", Some("N"), |m| m.subject_output(|w| w.point_forces()[Side::Left as usize][1][1]))
             .description("vertical contact force at the intact foot's ball point (subject = 2; 0 otherwise)"),
-        output("intact_hip_torque", Some("N.m"), |m| m.subject_output(|w| w.joint_torques()[Side::Left as usize][Joint::Hip as usize]))
+        output("intact_hip_torque", Some("N.m"), |m| m.subject_output(|_| m.out.intact_joint_torques[Joint::Hip as usize]))
             .description("the intact hip's muscle and soft-limit torque on the thigh, flexion positive (subject = 2; 0 otherwise)"),
-        output("intact_knee_torque", Some("N.m"), |m| m.subject_output(|w| w.joint_torques()[Side::Left as usize][Joint::Knee as usize]))
+        output("intact_knee_torque", Some("N.m"), |m| m.subject_output(|_| m.out.intact_joint_torques[Joint::Knee as usize]))
             .description("the intact knee's muscle and soft-limit torque on the shank, flexion positive (subject = 2; 0 otherwise)"),
-        output("intact_ankle_torque", Some("N.m"), |m| m.subject_output(|w| -w.joint_torques()[Side::Left as usize][Joint::Ankle as usize]))
+        output("intact_ankle_torque", Some("N.m"), |m| m.subject_output(|_| -m.out.intact_joint_torques[Joint::Ankle as usize]))
             .description("the intact ankle's muscle and soft-limit torque on the foot, plantarflexor positive as applied_torque (subject = 2; 0 otherwise)"),
     ]));
     let variables = in_value_reference_order(placed);

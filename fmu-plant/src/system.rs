@@ -172,6 +172,13 @@ pub struct Snapshot {
     /// Hip position along the walking direction (m) and the handrail's force on it (N).
     pub hip_x: f64,
     pub handrail_force: f64,
+    /// The neuromuscular subject's intact (left) hip, knee and ankle torques, its muscles'
+    /// and soft limits' (N·m, each increasing its coordinate:
+    /// `neuromuscular_subject::walker::Walker::joint_torques`); zero for the other subjects.
+    /// Kept here because they cost all the units' forces to compute: once per state, not per
+    /// output read. (A state saved before this field reads zeros until its next step.)
+    #[serde(default)]
+    pub intact_joint_torques: [f64; 3],
 }
 
 fn add(a: &mut VecN, b: &VecN) {
@@ -438,6 +445,7 @@ impl Physics {
             hip_torque,
             hip_x: s.q[HIP_X],
             handrail_force,
+            intact_joint_torques: [0.0; 3],
         };
         let sys = Linearised {
             mass: mass_matrix(&kin, &inertia),

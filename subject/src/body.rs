@@ -150,6 +150,34 @@ impl Segment {
         row
     }
 
+    /// The coordinates the segment's angle row is not zero on, with their coefficients (+-1):
+    /// the trunk pitch, then the joints of its leg above it.
+    fn angle_terms(self) -> ([(usize, f64); 4], usize) {
+        let mut terms = [(PITCH, -1.0); 4];
+        let (side, depth) = match self {
+            Segment::Hat => return (terms, 1),
+            Segment::Thigh(s) => (s, 1),
+            Segment::Shank(s) => (s, 2),
+            Segment::Foot(s) => (s, 3),
+        };
+        let joints = [(Joint::Hip, 1.0), (Joint::Knee, -1.0), (Joint::Ankle, 1.0)];
+        for (k, (joint, sign)) in joints[..depth].iter().enumerate() {
+            terms[1 + k] = (joint.index(side), *sign);
+        }
+        (terms, 1 + depth)
+    }
+
+    /// The coordinates a point fixed to the segment moves with: the hip's `x`, `y`, then those
+    /// of [`Segment::angle_terms`] (the segments above it depend on a subset of them).
+    fn moving_coordinates(self) -> ([usize; 6], usize) {
+        let (terms, n) = self.angle_terms();
+        let mut at = [X, Y, 0, 0, 0, 0];
+        for (k, (j, _)) in terms[..n].iter().enumerate() {
+            at[2 + k] = *j;
+        }
+        (at, 2 + n)
+    }
+
     /// The segment angle's constant offset: `alpha = offset + row . q`.
     fn angle_offset(self) -> f64 {
         match self {
@@ -373,12 +401,10 @@ impl Body {
             position += r;
             velocity += w * r_perp;
             bias -= w * w * r;
-            let row = arm.segment.angle_row();
-            for j in 0..DOF {
-                if row[j] != 0.0 {
-                    jacobian[(0, j)] += row[j] * r_perp.x;
-                    jacobian[(1, j)] += row[j] * r_perp.y;
-                }
+            let (terms, n) = arm.segment.angle_terms();
+            for &(j, c) in &terms[..n] {
+                jacobian[(0, j)] += c * r_perp.x;
+                jacobian[(1, j)] += c * r_perp.y;
             }
         }
         PointMotion {
@@ -391,6 +417,11 @@ impl Body {
 
     /// The mass matrix `M(q)` and the generalised force of gravity and the velocity products,
     /// `sum_b m_b J_b^T (g - a0_b)`.
+    ///
+    /// Each segment's terms are summed over the coordinates it moves with only (3 to 6 of the
+    /// 9; elsewhere its Jacobian column and angle row are exact zeros, whose products add
+    /// nothing): the same products in the same order as the dense
+    /// `m_b J^T J + I_b c c^T`, so the same bits (`sparse_sums_equal_the_dense_ones_bit_for_bit`).
     pub fn mass_matrix_and_bias(&self, pose: &Pose) -> (MatQ, VecQ) {
         let mut m = MatQ::zeros();
         let mut f = VecQ::zeros();
@@ -398,10 +429,23 @@ impl Body {
         for seg in Segment::ALL {
             let inertia = self.inertia(seg);
             let c = self.point(pose, Point::CentreOfMass(seg));
-            m += inertia.mass * c.jacobian.transpose() * c.jacobian;
-            let row = seg.angle_row();
-            m += inertia.inertia * row * row.transpose();
-            f += inertia.mass * c.jacobian.transpose() * (g - c.bias);
+            let (at, n) = seg.moving_coordinates();
+            let at = &at[..n];
+            let j = &c.jacobian;
+            let load = g - c.bias;
+            for &a in at {
+                let (ma0, ma1) = (inertia.mass * j[(0, a)], inertia.mass * j[(1, a)]);
+                for &b in at {
+                    m[(a, b)] += ma0 * j[(0, b)] + ma1 * j[(1, b)];
+                }
+                f[a] += ma0 * load.x + ma1 * load.y;
+            }
+            let (terms, n) = seg.angle_terms();
+            for &(a, ca) in &terms[..n] {
+                for &(b, cb) in &terms[..n] {
+                    m[(a, b)] += inertia.inertia * ca * cb;
+                }
+            }
         }
         (m, f)
     }
@@ -522,6 +566,54 @@ mod tests {
                 "{p:?} bias {a_fd} {}",
                 m.bias
             );
+        }
+    }
+
+    /// The dense sums [`Body::mass_matrix_and_bias`] stands for.
+    fn dense_mass_matrix_and_bias(body: &Body, pose: &Pose) -> (MatQ, VecQ) {
+        let mut m = MatQ::zeros();
+        let mut f = VecQ::zeros();
+        let g = Vector2::new(0.0, -GRAVITY);
+        for seg in Segment::ALL {
+            let inertia = body.inertia(seg);
+            let c = body.point(pose, Point::CentreOfMass(seg));
+            m += inertia.mass * c.jacobian.transpose() * c.jacobian;
+            let row = seg.angle_row();
+            m += inertia.inertia * row * row.transpose();
+            f += inertia.mass * c.jacobian.transpose() * (g - c.bias);
+        }
+        (m, f)
+    }
+
+    #[test]
+    fn sparse_sums_equal_the_dense_ones_bit_for_bit() {
+        let body = test_body();
+        // A fixed LCG over wide angles and rates, so that every sign and magnitude occurs.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = |scale: f64| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            scale * ((seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0)
+        };
+        for _ in 0..20_000 {
+            let q = VecQ::from_fn(|_, _| uniform(3.0));
+            let u = VecQ::from_fn(|_, _| uniform(20.0));
+            let pose = Pose::new(&q, &u);
+            let (m, f) = body.mass_matrix_and_bias(&pose);
+            let (dm, df) = dense_mass_matrix_and_bias(&body, &pose);
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(m.as_slice()), bits(dm.as_slice()), "M at q = {q}");
+            assert_eq!(bits(f.as_slice()), bits(df.as_slice()), "f at q = {q}");
+            // The angle rows the Jacobians are built from are the dense rows.
+            for seg in Segment::ALL {
+                let (terms, n) = seg.angle_terms();
+                let mut row = VecQ::zeros();
+                for &(j, c) in &terms[..n] {
+                    row[j] = c;
+                }
+                assert_eq!(row, seg.angle_row(), "{seg:?}");
+            }
         }
     }
 
