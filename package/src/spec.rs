@@ -156,17 +156,32 @@ pub fn package_fmus(
         compilers: &compilers,
     };
     fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    specs
-        .iter()
-        .map(|spec| {
-            let fmu = out.join(format!("{}.fmu", spec.model_identifier));
-            let written = spec
-                .contents(version, &release, platforms, &libraries)
-                .and_then(|contents| write_fmu(contents, &fmu));
-            with_build_hint(written, &features)?;
-            Ok(fmu)
-        })
-        .collect()
+    // Each archive on its own thread: compressing the binaries is most of a packaging that
+    // builds nothing (the demo's, before its runs start).
+    std::thread::scope(|scope| {
+        let written: Vec<_> = specs
+            .iter()
+            .map(|spec| {
+                let fmu = out.join(format!("{}.fmu", spec.model_identifier));
+                let (release, libraries) = (&release, &libraries);
+                let handle = scope.spawn(move || {
+                    spec.contents(version, release, platforms, libraries)
+                        .and_then(|contents| write_fmu(contents, &fmu))
+                });
+                (handle, out.join(format!("{}.fmu", spec.model_identifier)))
+            })
+            .collect();
+        written
+            .into_iter()
+            .map(|(handle, fmu)| {
+                let result = handle
+                    .join()
+                    .unwrap_or_else(|_| Err(anyhow::anyhow!("packing {} panicked", fmu.display())));
+                with_build_hint(result, &features)?;
+                Ok(fmu)
+            })
+            .collect()
+    })
 }
 
 /// The compilers of the binaries for `generationTool`: the workspace's rustc for linux64, the

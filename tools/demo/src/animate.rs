@@ -408,6 +408,8 @@ fn write_gif(path: &Path, stride: &Stride, view: &View) -> Result<()> {
             .with_context(|| format!("cannot start {}", path.display()))?;
         encoder.set_repeat(gif::Repeat::Infinite)?;
         let mut rgb = vec![0u8; (w * h * 3) as usize];
+        let mut indexed = vec![0u8; (w * h) as usize];
+        let levels = ChannelLevels::new();
         for sample in samples {
             {
                 let root = BitMapBackend::with_buffer(&mut rgb, GIF_SIZE).into_drawing_area();
@@ -415,7 +417,9 @@ fn write_gif(path: &Path, stride: &Stride, view: &View) -> Result<()> {
                     .with_context(|| format!("cannot draw {}", path.display()))?;
                 root.present().map_err(|e| anyhow!("{e}"))?;
             }
-            let indexed: Vec<u8> = rgb.chunks_exact(3).map(palette_index).collect();
+            for (pixel, index) in rgb.chunks_exact(3).zip(indexed.iter_mut()) {
+                *index = levels.index(pixel);
+            }
             let mut frame = gif::Frame::from_indexed_pixels(w as u16, h as u16, &indexed, None);
             // GIF delays are in hundredths of a second.
             frame.delay = ((delay as f64) / 10.0).round() as u16;
@@ -456,6 +460,32 @@ fn palette_index(rgb: &[u8]) -> u8 {
         level(rgb[2], LEVELS[2]),
     );
     ((r * LEVELS[1] + g) * LEVELS[2] + b) as u8
+}
+
+/// [`palette_index`] by table: each channel's level looked up, not divided out, for the
+/// 358 400 pixels of every frame (the division was a twentieth of the demo's time).
+struct ChannelLevels([[u8; 256]; 3]);
+
+impl ChannelLevels {
+    fn new() -> ChannelLevels {
+        let mut tables = [[0u8; 256]; 3];
+        for (channel, table) in tables.iter_mut().enumerate() {
+            for (c, level) in table.iter_mut().enumerate() {
+                let mut rgb = [0u8; 3];
+                rgb[channel] = c as u8;
+                // The index of (c, 0, 0), (0, c, 0), (0, 0, c): each channel's term alone.
+                *level = palette_index(&rgb);
+            }
+        }
+        ChannelLevels(tables)
+    }
+
+    /// The palette index of `rgb`, equal to [`palette_index`]: its terms add up.
+    fn index(&self, rgb: &[u8]) -> u8 {
+        self.0[0][usize::from(rgb[0])]
+            + self.0[1][usize::from(rgb[1])]
+            + self.0[2][usize::from(rgb[2])]
+    }
 }
 
 /// One GIF frame: the caption lines above, the figure below.
@@ -926,6 +956,18 @@ mod tests {
             );
         }
         found
+    }
+
+    #[test]
+    fn the_channel_tables_give_every_colour_its_palette_index() {
+        let levels = ChannelLevels::new();
+        for r in 0..=255u8 {
+            for g in 0..=255u8 {
+                for b in 0..=255u8 {
+                    assert_eq!(levels.index(&[r, g, b]), palette_index(&[r, g, b]));
+                }
+            }
+        }
     }
 
     /// Frames in a GIF: its image descriptors, counted with the `gif` crate's decoder.

@@ -15,6 +15,7 @@ pub mod opensim;
 pub mod output;
 pub mod plot;
 pub mod qp;
+pub mod scientific;
 pub mod search;
 pub mod storage;
 

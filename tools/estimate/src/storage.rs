@@ -206,11 +206,13 @@ impl Storage {
         let _ = writeln!(out, "endheader");
         let _ = writeln!(out, "{}", self.labels.join("\t"));
         for row in &self.rows {
-            // Straight into the text: a String per cell and a join per row took a third of
-            // the time of the demo's exports.
-            for (i, v) in row.iter().enumerate() {
-                let tab = if i == 0 { "" } else { "\t" };
-                let _ = write!(out, "{tab}{v:.10e}");
+            // Straight into the text (a String per cell and a join per row took a third of
+            // the time of the demo's exports), each number as `{v:.10e}` writes it.
+            for (i, &v) in row.iter().enumerate() {
+                if i > 0 {
+                    out.push('\t');
+                }
+                crate::scientific::push(&mut out, v);
             }
             out.push('\n');
         }
