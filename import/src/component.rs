@@ -13,6 +13,7 @@ use crate::error::{CallError, ImportError};
 use crate::fmi2::SavedState;
 use crate::fmu::{self, LIBRARY_EXTENSION, PLATFORM_TUPLE};
 use crate::log::LogLine;
+use crate::values::Values;
 use crate::{fmi2, fmi3};
 
 /// How to instantiate, in either FMI version.
@@ -61,6 +62,26 @@ pub trait Component {
     fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), CallError>;
     /// Writes String variables; a text with a NUL byte is refused before the call.
     fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), CallError>;
+    /// Reads variables of any FMI 3.0 type, arrays included, into `values` (whose variant is
+    /// the type: [`Values::new`]); every element of each array in turn, row-major. FMI 2.0
+    /// has no such call (its types are the ones above, its variables scalars): an error.
+    fn get_values(&mut self, vrs: &[u32], values: &mut Values) -> Result<(), CallError> {
+        let _ = values;
+        Err(no_fmi2_call(
+            self.name(),
+            "fmi3Get (types and arrays FMI 2.0 lacks)",
+            vrs,
+        ))
+    }
+    /// Writes variables of any FMI 3.0 type, arrays included (as [`Component::get_values`]).
+    fn set_values(&mut self, vrs: &[u32], values: &Values) -> Result<(), CallError> {
+        let _ = values;
+        Err(no_fmi2_call(
+            self.name(),
+            "fmi3Set (types and arrays FMI 2.0 lacks)",
+            vrs,
+        ))
+    }
     /// One communication step from `time` by `step`; Discard is an error, unless the FMU asks
     /// to end the simulation with it ([`Component::ended`]).
     fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
@@ -76,6 +97,21 @@ pub trait Component {
     /// returned `Ok(Status::Discard)`; the instance may still be read and terminated.
     fn ended(&self) -> Option<f64> {
         None
+    }
+}
+
+/// The error of an FMI 3.0-only call on an FMI 2.0 instance.
+fn no_fmi2_call(instance: &str, function: &'static str, vrs: &[u32]) -> CallError {
+    CallError {
+        instance: instance.to_owned(),
+        function,
+        time: 0.0,
+        status: None,
+        raw_status: -1,
+        log: Vec::new(),
+        note: Some(format!(
+            "not called (value references {vrs:?}): an FMI 2.0 instance has no such call"
+        )),
     }
 }
 
@@ -110,6 +146,7 @@ impl Fmu {
         }
         let description =
             ModelDescription::parse_fmi3(&xml).with_context(|| path.display().to_string())?;
+        refuse_clocks(path, &description)?;
         let library = load_fmi3(&root, &description).with_context(|| path.display().to_string())?;
         Ok(Fmu {
             description,
@@ -155,6 +192,27 @@ impl Fmu {
             .map(Instance::Fmi3),
         }
     }
+}
+
+/// An FMU with clocks is refused before its binary is loaded: this importer instantiates for
+/// Co-Simulation without event mode, and has no Scheduled Execution.
+fn refuse_clocks(path: &Path, description: &ModelDescription) -> Result<()> {
+    let clocked = description.clocked_variables();
+    if clocked.is_empty() {
+        return Ok(());
+    }
+    let file = path
+        .file_name()
+        .unwrap_or(path.as_os_str())
+        .to_string_lossy();
+    bail!(
+        "{file}: clocked variables (Clock type, `clocks` attribute) are not supported by \
+         legsim's master: it runs Co-Simulation without event mode (no fmi3EnterEventMode, \
+         fmi3UpdateDiscreteStates or clock activation) and has no Scheduled Execution; the \
+         FMU declares {} ({})",
+        clocked.len(),
+        clocked.join(", ")
+    )
 }
 
 fn load_fmi3(root: &Path, description: &ModelDescription) -> Result<fmi3::Library> {
@@ -213,6 +271,8 @@ impl Component for Instance {
         fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CallError>;
         fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), CallError>;
         fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), CallError>;
+        fn get_values(&mut self, vrs: &[u32], values: &mut Values) -> Result<(), CallError>;
+        fn set_values(&mut self, vrs: &[u32], values: &Values) -> Result<(), CallError>;
         fn do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
         fn try_do_step(&mut self, time: f64, step: f64) -> Result<Status, CallError>;
     }

@@ -19,7 +19,9 @@ mod declared;
 mod fmi2;
 mod fmi3;
 
-/// The type of a variable, in FMI 2.0's names (FMI 3.0's are mapped onto them).
+/// The type of a variable, in FMI 2.0's names where FMI 2.0 has the type (FMI 3.0's
+/// `Float64` is [`ScalarType::Real`], its `Int32` [`ScalarType::Integer`]), FMI 3.0's for the
+/// types only FMI 3.0 has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ScalarType {
     /// `Real` (FMI 3.0: `Float64`): `f64`.
@@ -28,10 +30,30 @@ pub enum ScalarType {
     Integer,
     /// `Boolean`: 0/1 as `i32` at the [`crate::Component`] calls.
     Boolean,
-    /// `Enumeration` (FMI 2.0 only): set and read as an Integer.
+    /// `Enumeration`: FMI 2.0 sets and reads it as an Integer (`i32`), FMI 3.0 as an `Int64`.
     Enumeration,
     /// `String`.
     String,
+    /// FMI 3.0 `Float32`: `f32`.
+    Float32,
+    /// FMI 3.0 `Int8`.
+    Int8,
+    /// FMI 3.0 `UInt8`.
+    UInt8,
+    /// FMI 3.0 `Int16`.
+    Int16,
+    /// FMI 3.0 `UInt16`.
+    UInt16,
+    /// FMI 3.0 `UInt32`.
+    UInt32,
+    /// FMI 3.0 `Int64`.
+    Int64,
+    /// FMI 3.0 `UInt64`.
+    UInt64,
+    /// FMI 3.0 `Binary`: a byte string (its start values are written in hex).
+    Binary,
+    /// FMI 3.0 `Clock`: read so that a report can show it; no master here runs clocks.
+    Clock,
 }
 
 impl ScalarType {
@@ -46,8 +68,27 @@ impl ScalarType {
             ScalarType::Boolean => "Boolean",
             ScalarType::Enumeration => "Enumeration",
             ScalarType::String => "String",
+            ScalarType::Float32 => "Float32",
+            ScalarType::Int8 => "Int8",
+            ScalarType::UInt8 => "UInt8",
+            ScalarType::Int16 => "Int16",
+            ScalarType::UInt16 => "UInt16",
+            ScalarType::UInt32 => "UInt32",
+            ScalarType::Int64 => "Int64",
+            ScalarType::UInt64 => "UInt64",
+            ScalarType::Binary => "Binary",
+            ScalarType::Clock => "Clock",
         }
     }
+}
+
+/// One `<Dimension>` of an FMI 3.0 array variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dimension {
+    /// `start`: a fixed size.
+    Fixed(u64),
+    /// `valueReference`: the size is the value of that (structural parameter) variable.
+    Parameter(u32),
 }
 
 /// The first name two of `variables` share, if any: a name must be unique in ModelVariables
@@ -85,6 +126,12 @@ pub struct ModelVariable {
     pub min: Option<String>,
     /// The `max` attribute as written, if declared.
     pub max: Option<String>,
+    /// FMI 3.0: the `<Dimension>`s of an array variable, outermost first (empty: a scalar).
+    pub dimensions: Vec<Dimension>,
+    /// FMI 3.0: declared `causality="structuralParameter"` (read as [`Causality::Parameter`]).
+    pub structural: bool,
+    /// FMI 3.0: the value references of its `clocks` attribute (empty: not clocked).
+    pub clocks: Vec<u32>,
 }
 
 impl ModelVariable {
@@ -321,6 +368,51 @@ impl ModelDescription {
     /// Index of the variable called `name` in [`ModelDescription::variables`].
     pub fn variable_index(&self, name: &str) -> Option<usize> {
         self.variables.iter().position(|v| v.name == name)
+    }
+
+    /// The sizes of `variable`'s dimensions, outermost first (empty for a scalar): a
+    /// `<Dimension start>`, or the `start` value of the structural parameter a
+    /// `<Dimension valueReference>` names (a master that changes no structural parameter
+    /// sees these sizes). The error names the variable and the dimension without a size.
+    pub fn shape(&self, variable: &ModelVariable) -> Result<Vec<usize>, ImportError> {
+        let size = |d: &Dimension| -> Result<usize, String> {
+            let n = match *d {
+                Dimension::Fixed(n) => n,
+                Dimension::Parameter(vr) => {
+                    let p = self.variables.iter().find(|v| v.value_reference == vr);
+                    let p = p.ok_or(format!("valueReference {vr} is no variable"))?;
+                    let start = p.start.as_deref().unwrap_or_default().trim();
+                    start.parse::<u64>().map_err(|_| {
+                        format!("its size {} has no whole start value ({start:?})", p.name)
+                    })?
+                }
+            };
+            usize::try_from(n).map_err(|_| format!("size {n} is too large"))
+        };
+        variable
+            .dimensions
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                size(d).map_err(|why| {
+                    ImportError::Description(format!(
+                        "variable {:?}, Dimension {}: {why}",
+                        variable.name,
+                        i + 1
+                    ))
+                })
+            })
+            .collect()
+    }
+
+    /// The variables a master that runs no clocks cannot take: FMI 3.0 `Clock` variables and
+    /// variables with a `clocks` attribute (clocked), by name in declaration order.
+    pub fn clocked_variables(&self) -> Vec<&str> {
+        self.variables
+            .iter()
+            .filter(|v| v.scalar_type == ScalarType::Clock || !v.clocks.is_empty())
+            .map(|v| v.name.as_str())
+            .collect()
     }
 
     /// The modelIdentifier of the Co-Simulation interface; an error for ME-only FMUs.

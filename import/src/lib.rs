@@ -41,12 +41,14 @@ pub mod fmi3;
 pub mod fmu;
 mod loading;
 pub mod log;
+pub mod values;
 
 pub use component::{Component, Fmu, Instance, InstanceOptions};
 pub use description::{
-    BaseUnit, CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind,
+    BaseUnit, CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, Dimension,
     ModelDescription, ModelVariable, OutputDependencies, ScalarType, UnitDefinition,
 };
 pub use error::{CallError, ImportError};
 pub use fmi2::SavedState;
 pub use log::{LOG_CAPACITY, LogLine};
+pub use values::{Value, Values, from_hex, to_hex};

@@ -195,6 +195,9 @@ fn convert_variable(raw: RawScalarVariable) -> Result<ModelVariable, ImportError
         initial: raw.initial,
         min: typed.min,
         max: typed.max,
+        dimensions: Vec::new(),
+        structural: false,
+        clocks: Vec::new(),
     })
 }
 

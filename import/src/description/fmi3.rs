@@ -1,14 +1,18 @@
-//! FMI 3.0 `modelDescription.xml` read into [`ModelDescription`]: the subset a fixed-step
-//! master needs (scalar `Float64`, `Int32`, `Boolean`, `String`; Co-Simulation), so that the
-//! master's setup is the same for both versions.
+//! FMI 3.0 `modelDescription.xml` read into [`ModelDescription`], so that the master's setup
+//! is the same for both versions: every variable type of the standard (`Float32`, `Float64`,
+//! `Int8` to `UInt64`, `Boolean`, `String`, `Binary`, `Enumeration`, `Clock`), arrays (their
+//! `<Dimension>`s, fixed or a structural parameter's value), the `clocks` attribute, the
+//! `<Start value>` children of String and Binary variables, and the Co-Simulation interface.
+//! Reading a Clock or a clocked variable is not running it: the master refuses such an FMU by
+//! name ([`ModelDescription::clocked_variables`]).
 
 use anyhow::{Context as _, Result, bail};
 use legsim_model::{Causality, Variability};
 use serde::Deserialize;
 
 use super::{
-    CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, ModelDescription,
-    ModelVariable, OutputDependencies, ScalarType,
+    CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, Dimension,
+    ModelDescription, ModelVariable, OutputDependencies, ScalarType,
 };
 
 #[derive(Deserialize)]
@@ -60,12 +64,63 @@ struct RawVariables {
 /// One variable element; the element name is its type.
 #[derive(Deserialize)]
 enum RawVariable {
+    Float32(RawScalar),
     Float64(RawScalar),
+    Int8(RawScalar),
+    UInt8(RawScalar),
+    Int16(RawScalar),
+    UInt16(RawScalar),
     Int32(RawScalar),
+    UInt32(RawScalar),
+    Int64(RawScalar),
+    UInt64(RawScalar),
     Boolean(RawScalar),
     String(RawScalar),
+    Binary(RawScalar),
+    Enumeration(RawScalar),
+    Clock(RawScalar),
     #[serde(other)]
     Other,
+}
+
+impl RawVariable {
+    /// The type and the attributes; `None` for an element that is no variable type.
+    fn typed(self) -> Option<(ScalarType, RawScalar)> {
+        Some(match self {
+            RawVariable::Float32(s) => (ScalarType::Float32, s),
+            RawVariable::Float64(s) => (ScalarType::Real, s),
+            RawVariable::Int8(s) => (ScalarType::Int8, s),
+            RawVariable::UInt8(s) => (ScalarType::UInt8, s),
+            RawVariable::Int16(s) => (ScalarType::Int16, s),
+            RawVariable::UInt16(s) => (ScalarType::UInt16, s),
+            RawVariable::Int32(s) => (ScalarType::Integer, s),
+            RawVariable::UInt32(s) => (ScalarType::UInt32, s),
+            RawVariable::Int64(s) => (ScalarType::Int64, s),
+            RawVariable::UInt64(s) => (ScalarType::UInt64, s),
+            RawVariable::Boolean(s) => (ScalarType::Boolean, s),
+            RawVariable::String(s) => (ScalarType::String, s),
+            RawVariable::Binary(s) => (ScalarType::Binary, s),
+            RawVariable::Enumeration(s) => (ScalarType::Enumeration, s),
+            RawVariable::Clock(s) => (ScalarType::Clock, s),
+            RawVariable::Other => return None,
+        })
+    }
+}
+
+/// A `<Dimension>`: exactly one of `start` and `valueReference`.
+#[derive(Deserialize)]
+struct RawDimension {
+    #[serde(rename = "@start")]
+    start: Option<u64>,
+    #[serde(rename = "@valueReference")]
+    value_reference: Option<u32>,
+}
+
+/// A `<Start value>` child (String and Binary variables; one per element of an array).
+#[derive(Deserialize)]
+struct RawStart {
+    #[serde(rename = "@value")]
+    value: String,
 }
 
 #[derive(Deserialize)]
@@ -90,8 +145,41 @@ struct RawScalar {
     min: Option<String>,
     #[serde(rename = "@max")]
     max: Option<String>,
+    #[serde(rename = "@clocks")]
+    clocks: Option<String>,
     #[serde(rename = "Dimension", default)]
-    dimensions: Vec<serde::de::IgnoredAny>,
+    dimensions: Vec<RawDimension>,
+    #[serde(rename = "Start", default)]
+    starts: Vec<RawStart>,
+}
+
+fn dimension(d: &RawDimension) -> Result<Dimension> {
+    Ok(match (d.start, d.value_reference) {
+        (Some(n), None) => Dimension::Fixed(n),
+        (None, Some(vr)) => Dimension::Parameter(vr),
+        _ => bail!("a Dimension needs exactly one of start and valueReference"),
+    })
+}
+
+/// The `clocks` attribute's value references.
+fn clock_references(text: Option<&str>) -> Result<Vec<u32>> {
+    text.unwrap_or_default()
+        .split_whitespace()
+        .map(|t| {
+            t.parse()
+                .with_context(|| format!("clocks: {t:?} is no value reference"))
+        })
+        .collect()
+}
+
+/// The start as written: the attribute, or the `<Start value>` children joined by spaces
+/// (a String or Binary array's elements; a scalar's one value as it is).
+fn start_text(s: &RawScalar) -> Option<String> {
+    if s.start.is_some() || s.starts.is_empty() {
+        return s.start.clone();
+    }
+    let values: Vec<&str> = s.starts.iter().map(|v| v.value.as_str()).collect();
+    Some(values.join(" "))
 }
 
 #[derive(Deserialize)]
@@ -156,7 +244,8 @@ fn dependency_kind(text: &str) -> Result<DependencyKind> {
 impl ModelDescription {
     /// Reads an FMI 3.0 `modelDescription.xml` into the common description:
     /// `guid` holds the instantiation token, variables keep their FMI 3.0 value references,
-    /// `Float64` is [`ScalarType::Real`] and `Int32` [`ScalarType::Integer`].
+    /// `Float64` is [`ScalarType::Real`] and `Int32` [`ScalarType::Integer`], the other types
+    /// keep their FMI 3.0 names.
     pub fn parse_fmi3(xml: &str) -> Result<ModelDescription> {
         let raw: RawDescription =
             quick_xml::de::from_str(xml).context("modelDescription.xml (FMI 3.0)")?;
@@ -165,27 +254,23 @@ impl ModelDescription {
         }
         let mut variables = Vec::new();
         for v in raw.model_variables.map(|m| m.variables).unwrap_or_default() {
-            let (scalar_type, s) = match v {
-                RawVariable::Float64(s) => (ScalarType::Real, s),
-                RawVariable::Int32(s) => (ScalarType::Integer, s),
-                RawVariable::Boolean(s) => (ScalarType::Boolean, s),
-                RawVariable::String(s) => (ScalarType::String, s),
-                RawVariable::Other => {
-                    bail!("a variable of a type other than Float64, Int32, Boolean, String")
-                }
+            let Some((scalar_type, s)) = v.typed() else {
+                bail!("ModelVariables: an element that is no FMI 3.0 variable type");
             };
             let context = || format!("variable {:?}", s.name);
-            if !s.dimensions.is_empty() {
-                bail!("{}: array variables are not supported", context());
-            }
+            let dimensions = s.dimensions.iter().map(dimension).collect::<Result<_>>();
+            let is_float = matches!(scalar_type, ScalarType::Real | ScalarType::Float32);
             variables.push(ModelVariable {
                 causality: causality(s.causality.as_deref()).with_context(context)?,
-                variability: variability(s.variability.as_deref(), scalar_type == ScalarType::Real)
+                variability: variability(s.variability.as_deref(), is_float)
                     .with_context(context)?,
+                dimensions: dimensions.with_context(context)?,
+                structural: s.causality.as_deref() == Some("structuralParameter"),
+                clocks: clock_references(s.clocks.as_deref()).with_context(context)?,
+                start: start_text(&s),
                 name: s.name,
                 value_reference: s.value_reference,
                 scalar_type,
-                start: s.start,
                 unit: s.unit,
                 description: s.description,
                 initial: s.initial,

@@ -12,6 +12,7 @@ use super::library::{GetFn, Library, SetFn, StatusFn};
 use crate::component::Component;
 use crate::error::{CallError, ImportError, c_string};
 use crate::log::{LogLine, LogSink, c_text, status_from_raw};
+use crate::values::Values;
 
 unsafe extern "C" fn log_message(
     env: *mut c_void,
@@ -206,7 +207,7 @@ impl Instance {
         })
     }
 
-    fn get_values<T>(
+    fn get_raw<T>(
         &mut self,
         function: &'static str,
         get: GetFn<T>,
@@ -228,7 +229,7 @@ impl Instance {
         self.check(function, raw).map(|_| ())
     }
 
-    fn set_values<T>(
+    fn set_raw<T>(
         &mut self,
         function: &'static str,
         set: SetFn<T>,
@@ -248,6 +249,133 @@ impl Instance {
             )
         };
         self.check(function, raw).map(|_| ())
+    }
+
+    /// `get` for `vrs` into all of `values` (FMI 3.0: an array variable has several values
+    /// under one value reference, so the counts differ; the FMU checks `nValues`).
+    fn get_elements<T>(
+        &mut self,
+        function: &'static str,
+        get: Option<GetFn<T>>,
+        vrs: &[u32],
+        values: &mut [T],
+    ) -> Result<(), CallError> {
+        let get = self.string_function(function, get)?;
+        // SAFETY: `vrs` and `values` are valid for their lengths, passed as nvr and nValues;
+        // the FMU writes at most nValues values of the C type of `get`.
+        let raw = unsafe {
+            get(
+                self.raw.as_ptr(),
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_mut_ptr(),
+                values.len(),
+            )
+        };
+        self.check(function, raw).map(|_| ())
+    }
+
+    /// `set` of all of `values` for `vrs` (as [`Instance::get_elements`]).
+    fn set_elements<T>(
+        &mut self,
+        function: &'static str,
+        set: Option<SetFn<T>>,
+        vrs: &[u32],
+        values: &[T],
+    ) -> Result<(), CallError> {
+        let set = self.string_function(function, set)?;
+        // SAFETY: `vrs` and `values` are valid for their lengths, passed as nvr and nValues.
+        let raw = unsafe {
+            set(
+                self.raw.as_ptr(),
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        };
+        self.check(function, raw).map(|_| ())
+    }
+
+    /// `fmi3GetBinary` into `values`: each value's bytes copied before any other call.
+    fn get_binary(&mut self, vrs: &[u32], values: &mut [Vec<u8>]) -> Result<(), CallError> {
+        const F: &str = "fmi3GetBinary";
+        let get = self.string_function(F, self.library.others.get_binary)?;
+        let mut sizes = vec![0usize; values.len()];
+        let mut pointers = vec![std::ptr::null::<u8>(); values.len()];
+        // SAFETY: `vrs` is valid for nvr, `sizes` and `pointers` for nValues elements each.
+        let raw = unsafe {
+            get(
+                self.raw.as_ptr(),
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_mut_ptr(),
+                pointers.as_mut_ptr(),
+                values.len(),
+            )
+        };
+        self.check(F, raw)?;
+        for ((value, &p), &n) in values.iter_mut().zip(&pointers).zip(&sizes) {
+            value.clear();
+            if n == 0 {
+                continue;
+            }
+            if p.is_null() {
+                let note = format!("the FMU returned a null Binary of {n} bytes");
+                return Err(self.error(F, -1, Some(note)));
+            }
+            // SAFETY: non-null; FMI 3.0 guarantees `n` readable bytes valid until the next
+            // call on this instance, and they are copied before any other call.
+            value.extend_from_slice(unsafe { std::slice::from_raw_parts(p, n) });
+        }
+        Ok(())
+    }
+
+    /// `fmi3SetBinary` of `values`' bytes.
+    fn set_binary(&mut self, vrs: &[u32], values: &[Vec<u8>]) -> Result<(), CallError> {
+        const F: &str = "fmi3SetBinary";
+        let set = self.string_function(F, self.library.others.set_binary)?;
+        let sizes: Vec<usize> = values.iter().map(Vec::len).collect();
+        let pointers: Vec<*const u8> = values.iter().map(|v| v.as_ptr()).collect();
+        // SAFETY: `vrs` is valid for nvr; `sizes` and `pointers` for nValues elements, each
+        // pointer to its size of bytes that live across the call.
+        let raw = unsafe {
+            set(
+                self.raw.as_ptr(),
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_ptr(),
+                pointers.as_ptr(),
+                values.len(),
+            )
+        };
+        self.check(F, raw).map(|_| ())
+    }
+
+    /// `fmi3GetString` into all of `values` (arrays included).
+    fn get_texts(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), CallError> {
+        const F: &str = "fmi3GetString";
+        let mut pointers = vec![std::ptr::null::<c_char>(); values.len()];
+        self.get_elements(F, self.library.get_string, vrs, &mut pointers)?;
+        self.copy_texts(F, &pointers, values)
+    }
+
+    /// `fmi3SetString` of all of `values` (arrays included); a NUL byte is refused first.
+    fn set_texts(&mut self, vrs: &[u32], values: &[String]) -> Result<(), CallError> {
+        const F: &str = "fmi3SetString";
+        let texts = values
+            .iter()
+            .map(|v| c_string("a String value", v))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| self.error(F, -1, Some(format!("not called: {e}"))))?;
+        let pointers: Vec<*const c_char> = texts.iter().map(|t| t.as_ptr()).collect();
+        self.set_elements(F, self.library.set_string, vrs, &pointers)
+    }
+
+    /// `fmi3GetBoolean` into all of `values` (arrays included).
+    fn get_flags(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), CallError> {
+        let f = Some(self.library.get_boolean);
+        self.get_elements("fmi3GetBoolean", f, vrs, values)
     }
 
     /// Copies the C strings the FMU returned into `values`.
@@ -332,22 +460,22 @@ impl Component for Instance {
 
     fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), CallError> {
         let f = self.library.get_float64;
-        self.get_values("fmi3GetFloat64", f, vrs, values)
+        self.get_raw("fmi3GetFloat64", f, vrs, values)
     }
 
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), CallError> {
         let f = self.library.set_float64;
-        self.set_values("fmi3SetFloat64", f, vrs, values)
+        self.set_raw("fmi3SetFloat64", f, vrs, values)
     }
 
     fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), CallError> {
         let f = self.library.get_int32;
-        self.get_values("fmi3GetInt32", f, vrs, values)
+        self.get_raw("fmi3GetInt32", f, vrs, values)
     }
 
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), CallError> {
         let f = self.library.set_int32;
-        self.set_values("fmi3SetInt32", f, vrs, values)
+        self.set_raw("fmi3SetInt32", f, vrs, values)
     }
 
     /// `fmi3GetBoolean` into the master's 0/1 integers.
@@ -355,7 +483,7 @@ impl Component for Instance {
         let f = self.library.get_boolean;
         let mut booleans = std::mem::take(&mut self.booleans);
         booleans.resize(vrs.len(), false);
-        let result = self.get_values("fmi3GetBoolean", f, vrs, &mut booleans);
+        let result = self.get_raw("fmi3GetBoolean", f, vrs, &mut booleans);
         for (v, b) in values.iter_mut().zip(&booleans) {
             *v = i32::from(*b);
         }
@@ -369,7 +497,7 @@ impl Component for Instance {
         let mut booleans = std::mem::take(&mut self.booleans);
         booleans.clear();
         booleans.extend(values.iter().map(|&v| v != 0));
-        let result = self.set_values("fmi3SetBoolean", f, vrs, &booleans);
+        let result = self.set_raw("fmi3SetBoolean", f, vrs, &booleans);
         self.booleans = booleans;
         result
     }
@@ -383,7 +511,7 @@ impl Component for Instance {
         let mut pointers = std::mem::take(&mut self.string_pointers);
         pointers.clear();
         pointers.resize(vrs.len(), std::ptr::null());
-        let result = self.get_values(F, get, vrs, &mut pointers);
+        let result = self.get_raw(F, get, vrs, &mut pointers);
         let copied = result.and_then(|()| self.copy_texts(F, &pointers, values));
         self.string_pointers = pointers;
         copied
@@ -412,10 +540,60 @@ impl Component for Instance {
             pointers.push(bytes[offset..].as_ptr().cast());
             offset += v.len() + 1;
         }
-        let result = self.set_values(F, set, vrs, &pointers);
+        let result = self.set_raw(F, set, vrs, &pointers);
         self.string_pointers = pointers;
         self.string_bytes = bytes;
         result
+    }
+
+    /// The FMI 3.0 get function of `values`' type, for `vrs` and every element of their
+    /// arrays (Enumeration values are `fmi3Int64`).
+    fn get_values(&mut self, vrs: &[u32], values: &mut Values) -> Result<(), CallError> {
+        let o = &self.library.others;
+        let (float32, int8, uint8, int16) = (o.get_float32, o.get_int8, o.get_uint8, o.get_int16);
+        let (uint16, uint32, int64, uint64) =
+            (o.get_uint16, o.get_uint32, o.get_int64, o.get_uint64);
+        let (float64, int32) = (Some(self.library.get_float64), Some(self.library.get_int32));
+        match values {
+            Values::Float32(v) => self.get_elements("fmi3GetFloat32", float32, vrs, v),
+            Values::Float64(v) => self.get_elements("fmi3GetFloat64", float64, vrs, v),
+            Values::Int8(v) => self.get_elements("fmi3GetInt8", int8, vrs, v),
+            Values::UInt8(v) => self.get_elements("fmi3GetUInt8", uint8, vrs, v),
+            Values::Int16(v) => self.get_elements("fmi3GetInt16", int16, vrs, v),
+            Values::UInt16(v) => self.get_elements("fmi3GetUInt16", uint16, vrs, v),
+            Values::Int32(v) => self.get_elements("fmi3GetInt32", int32, vrs, v),
+            Values::UInt32(v) => self.get_elements("fmi3GetUInt32", uint32, vrs, v),
+            Values::Int64(v) => self.get_elements("fmi3GetInt64", int64, vrs, v),
+            Values::UInt64(v) => self.get_elements("fmi3GetUInt64", uint64, vrs, v),
+            Values::Boolean(v) => self.get_flags(vrs, v),
+            Values::String(v) => self.get_texts(vrs, v),
+            Values::Binary(v) => self.get_binary(vrs, v),
+        }
+    }
+
+    /// The FMI 3.0 set function of `values`' type (as [`Component::get_values`]).
+    fn set_values(&mut self, vrs: &[u32], values: &Values) -> Result<(), CallError> {
+        let o = &self.library.others;
+        let (float32, int8, uint8, int16) = (o.set_float32, o.set_int8, o.set_uint8, o.set_int16);
+        let (uint16, uint32, int64, uint64) =
+            (o.set_uint16, o.set_uint32, o.set_int64, o.set_uint64);
+        let (float64, int32) = (Some(self.library.set_float64), Some(self.library.set_int32));
+        let boolean = Some(self.library.set_boolean);
+        match values {
+            Values::Float32(v) => self.set_elements("fmi3SetFloat32", float32, vrs, v),
+            Values::Float64(v) => self.set_elements("fmi3SetFloat64", float64, vrs, v),
+            Values::Int8(v) => self.set_elements("fmi3SetInt8", int8, vrs, v),
+            Values::UInt8(v) => self.set_elements("fmi3SetUInt8", uint8, vrs, v),
+            Values::Int16(v) => self.set_elements("fmi3SetInt16", int16, vrs, v),
+            Values::UInt16(v) => self.set_elements("fmi3SetUInt16", uint16, vrs, v),
+            Values::Int32(v) => self.set_elements("fmi3SetInt32", int32, vrs, v),
+            Values::UInt32(v) => self.set_elements("fmi3SetUInt32", uint32, vrs, v),
+            Values::Int64(v) => self.set_elements("fmi3SetInt64", int64, vrs, v),
+            Values::UInt64(v) => self.set_elements("fmi3SetUInt64", uint64, vrs, v),
+            Values::Boolean(v) => self.set_elements("fmi3SetBoolean", boolean, vrs, v),
+            Values::String(v) => self.set_texts(vrs, v),
+            Values::Binary(v) => self.set_binary(vrs, v),
+        }
     }
 
     /// `fmi3DoStep` from `time` by `step`; Discard and an early return are errors for this

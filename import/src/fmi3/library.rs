@@ -32,6 +32,24 @@ pub(super) type GetFn<T> =
     unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *mut T, usize) -> c_int;
 pub(super) type SetFn<T> =
     unsafe extern "C" fn(Fmi3Instance, *const u32, usize, *const T, usize) -> c_int;
+/// `fmi3GetBinary`: value references, then the sizes and the pointers the FMU fills.
+pub(super) type GetBinaryFn = unsafe extern "C" fn(
+    Fmi3Instance,
+    *const u32,
+    usize,
+    *mut usize,
+    *mut *const u8,
+    usize,
+) -> c_int;
+/// `fmi3SetBinary`: value references, then each value's size and bytes.
+pub(super) type SetBinaryFn = unsafe extern "C" fn(
+    Fmi3Instance,
+    *const u32,
+    usize,
+    *const usize,
+    *const *const u8,
+    usize,
+) -> c_int;
 pub(super) type DoStepFn = unsafe extern "C" fn(
     Fmi3Instance,
     f64,
@@ -61,9 +79,67 @@ pub struct Library {
     /// Optional: called only for String variables (a binary without any may leave them out).
     pub(super) get_string: Option<GetFn<*const c_char>>,
     pub(super) set_string: Option<SetFn<*const c_char>>,
+    /// The other types' functions (Float32, Int8 to UInt64 but Int32, Binary): optional like
+    /// the String ones, looked up only when a variable of the type is read or set.
+    pub(super) others: OtherFunctions,
     pub(super) do_step: DoStepFn,
     // Declared last: dropped after every copy of its function pointers became unreachable.
     _library: libloading::Library,
+}
+
+/// The get and set functions of the types beyond Float64, Int32, Boolean and String.
+pub(super) struct OtherFunctions {
+    pub(super) get_float32: Option<GetFn<f32>>,
+    pub(super) set_float32: Option<SetFn<f32>>,
+    pub(super) get_int8: Option<GetFn<i8>>,
+    pub(super) set_int8: Option<SetFn<i8>>,
+    pub(super) get_uint8: Option<GetFn<u8>>,
+    pub(super) set_uint8: Option<SetFn<u8>>,
+    pub(super) get_int16: Option<GetFn<i16>>,
+    pub(super) set_int16: Option<SetFn<i16>>,
+    pub(super) get_uint16: Option<GetFn<u16>>,
+    pub(super) set_uint16: Option<SetFn<u16>>,
+    pub(super) get_uint32: Option<GetFn<u32>>,
+    pub(super) set_uint32: Option<SetFn<u32>>,
+    pub(super) get_int64: Option<GetFn<i64>>,
+    pub(super) set_int64: Option<SetFn<i64>>,
+    pub(super) get_uint64: Option<GetFn<u64>>,
+    pub(super) set_uint64: Option<SetFn<u64>>,
+    pub(super) get_binary: Option<GetBinaryFn>,
+    pub(super) set_binary: Option<SetBinaryFn>,
+}
+
+impl OtherFunctions {
+    /// Looks each function up.
+    ///
+    /// # Safety
+    /// Each type must be the standard's signature of that function (fmi3FunctionTypes.h); the
+    /// pointers may be used only while `library` stays loaded.
+    unsafe fn load(library: &libloading::Library) -> OtherFunctions {
+        // SAFETY: the caller's contract: the types are the standard's signatures.
+        unsafe {
+            OtherFunctions {
+                get_float32: optional_symbol(library, "fmi3GetFloat32"),
+                set_float32: optional_symbol(library, "fmi3SetFloat32"),
+                get_int8: optional_symbol(library, "fmi3GetInt8"),
+                set_int8: optional_symbol(library, "fmi3SetInt8"),
+                get_uint8: optional_symbol(library, "fmi3GetUInt8"),
+                set_uint8: optional_symbol(library, "fmi3SetUInt8"),
+                get_int16: optional_symbol(library, "fmi3GetInt16"),
+                set_int16: optional_symbol(library, "fmi3SetInt16"),
+                get_uint16: optional_symbol(library, "fmi3GetUInt16"),
+                set_uint16: optional_symbol(library, "fmi3SetUInt16"),
+                get_uint32: optional_symbol(library, "fmi3GetUInt32"),
+                set_uint32: optional_symbol(library, "fmi3SetUInt32"),
+                get_int64: optional_symbol(library, "fmi3GetInt64"),
+                set_int64: optional_symbol(library, "fmi3SetInt64"),
+                get_uint64: optional_symbol(library, "fmi3GetUInt64"),
+                set_uint64: optional_symbol(library, "fmi3SetUInt64"),
+                get_binary: optional_symbol(library, "fmi3GetBinary"),
+                set_binary: optional_symbol(library, "fmi3SetBinary"),
+            }
+        }
+    }
 }
 
 impl std::fmt::Debug for Library {
@@ -114,6 +190,7 @@ impl Library {
                 do_step: symbol(&library, path, "fmi3DoStep")?,
                 get_string: optional_symbol(&library, "fmi3GetString"),
                 set_string: optional_symbol(&library, "fmi3SetString"),
+                others: OtherFunctions::load(&library),
                 _library: library,
             }
         };
