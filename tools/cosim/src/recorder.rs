@@ -3,6 +3,11 @@
 //! kill loses at most that much. The recorder counts the bytes its writer accepted, so after a
 //! failed write (a full disk) it knows how many rows are complete on it
 //! ([`Recorder::rows_written`]), not only how many it was given.
+//!
+//! A cell is a number (`f64` in its shortest round-trip form: Real, Float32, the integers up
+//! to 32 bits, Booleans as 0/1), an FMI 3.0 Int64, UInt64 or Enumeration as its exact decimal
+//! digits, a String's text quoted, or a Binary's bytes as quoted lowercase hex (`"666f6f"`,
+//! how FMI 3.0 writes Binary start values).
 
 use std::collections::VecDeque;
 use std::io::{self, Write};
@@ -63,9 +68,10 @@ pub struct Recorder<W: Write> {
 pub struct Recorded {
     /// `time`, then `INSTANCE.VARIABLE` per recorded column (the CSV's header).
     pub names: Vec<String>,
-    /// One vector per name, one value per row; a text cell is NaN here.
+    /// One vector per name, one value per row; a text or Binary cell is NaN here, an Int64 or
+    /// UInt64 the nearest `f64` (the CSV has its exact digits).
     pub columns: Vec<Vec<f64>>,
-    /// The first column that held a text (a String variable), if one did.
+    /// The first column that held a text (a String or Binary variable), if one did.
     pub text_column: Option<String>,
 }
 
@@ -155,13 +161,26 @@ impl<W: Write> Recorder<W> {
                     push_f64(line, v);
                     v
                 }
+                Cell::Int(v) => {
+                    let _ = write!(line, "{v}");
+                    v as f64
+                }
+                Cell::UInt(v) => {
+                    let _ = write!(line, "{v}");
+                    v as f64
+                }
                 Cell::Text(text) => {
                     push_quoted(line, text);
                     f64::NAN
                 }
+                Cell::Bytes(bytes) => {
+                    push_hex(line, bytes);
+                    f64::NAN
+                }
             };
             if let Some(captured) = captured.as_mut() {
-                captured.push(column, number, matches!(v, Cell::Text(_)));
+                let text = matches!(v, Cell::Text(_) | Cell::Bytes(_));
+                captured.push(column, number, text);
             }
         }
         line.push(b'\n');
@@ -242,11 +261,27 @@ impl Recorded {
     }
 }
 
-/// One recorded value: a number (Real, Integer, Boolean as 0/1) or the text of a String.
+/// One recorded value: a number (Real, Float32, an integer up to 32 bits, Boolean as 0/1), a
+/// 64-bit integer (Int64 or Enumeration, UInt64), the text of a String, or the bytes of a
+/// Binary.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Cell<'a> {
     Number(f64),
+    Int(i64),
+    UInt(u64),
     Text(&'a str),
+    Bytes(&'a [u8]),
+}
+
+/// Appends `bytes` as a quoted field of lowercase hex digits (no quote to double in it).
+fn push_hex(line: &mut Vec<u8>, bytes: &[u8]) {
+    const DIGITS: &[u8; 16] = b"0123456789abcdef";
+    line.push(b'"');
+    for b in bytes {
+        line.push(DIGITS[usize::from(b >> 4)]);
+        line.push(DIGITS[usize::from(b & 15)]);
+    }
+    line.push(b'"');
 }
 
 /// Appends `text` as a quoted CSV field: `"`, the text with each `"` doubled, `"`.
@@ -459,6 +494,33 @@ mod tests {
         let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
         assert_eq!(&rows[0][1], "say \"hi\", then\nstop");
         assert_eq!(&rows[1][1], "");
+    }
+
+    #[test]
+    fn wide_integers_are_exact_and_binaries_hex() {
+        let mut out = Vec::new();
+        let columns = ["a.i".to_owned(), "a.u".to_owned(), "a.b".to_owned()];
+        let recorded = {
+            let mut r = Recorder::new(&mut out, &columns, 1.0)
+                .unwrap()
+                .capturing(&columns, 1);
+            let cells = [
+                Cell::Int(i64::MIN),
+                Cell::UInt(u64::MAX),
+                Cell::Bytes(b"fo\x00\xff"),
+            ];
+            r.row_cells(1.0, cells.into_iter()).unwrap();
+            r.flush().unwrap();
+            r.take_recorded().unwrap()
+        };
+        let text = String::from_utf8(out).unwrap();
+        assert_eq!(
+            text,
+            "time,a.i,a.u,a.b\n1.0,-9223372036854775808,18446744073709551615,\"666f00ff\"\n"
+        );
+        assert_eq!(recorded.columns[1], [i64::MIN as f64]);
+        assert!(recorded.columns[3][0].is_nan());
+        assert_eq!(recorded.text_column.as_deref(), Some("a.b"));
     }
 
     #[test]

@@ -127,6 +127,11 @@ pub fn apply(
             instance.set_boolean(&vr, &[i32::from(v == 1.0)])
         }
         ScalarType::String => bail!("{}: String parameters are not supported", context()),
+        other => bail!(
+            "{}: {} parameters are not supported",
+            context(),
+            other.element_name(&fmu.description.fmi_version)
+        ),
     }
     .map_err(anyhow::Error::from)
     .with_context(context)

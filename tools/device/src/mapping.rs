@@ -224,7 +224,8 @@ fn check_role(var: &ModelVariable, role: Role, contract_name: &str) -> Result<()
     let type_ok = match var.scalar_type {
         ScalarType::Real => !integer,
         ScalarType::Integer | ScalarType::Enumeration => integer,
-        ScalarType::Boolean | ScalarType::String => false,
+        // The contract's values are f64 and i32: no other type (nor an array) carries them.
+        _ => false,
     };
     if !type_ok {
         bail!(

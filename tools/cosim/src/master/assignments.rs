@@ -1,13 +1,18 @@
 //! Parameter assignments (the SSD's bindings and the `--param` overrides): checked against the
-//! variables' causality and type, then set before initialization.
+//! variables' causality and type, then set before initialization. Every FMI 3.0 type takes a
+//! value as FMI 3.0 writes a start value (a number in the type's range, `true`/`false`, hex
+//! digits for a Binary); an array takes one value per element separated by spaces
+//! (`--param 'StateSpace.x0=1 0 0'`), row-major. A structural parameter is refused by name:
+//! the master sizes arrays from the structural parameters' start values and does not change
+//! them (it has no Configuration Mode).
 
 use anyhow::{Context, Result, bail};
 use fmi2::{Causality, Variability};
 use legsim_import::Component;
-use legsim_import::{ModelDescription, ModelVariable};
+use legsim_import::{ModelDescription, ModelVariable, Values};
 
 use super::RunOptions;
-use super::buffers::{Kind, kind_of};
+use super::buffers::{Kind, element_count, kind_of};
 use super::members::{Member, member_index, open_members};
 use super::stages::unit_conversion;
 use crate::params::{self, Assignment};
@@ -46,6 +51,47 @@ fn text_value(a: &Assignment) -> Result<&str> {
         ParameterValue::String(s) => Ok(s),
         other => bail!("{other:?} is not a String"),
     }
+}
+
+/// The text of `a` for a variable of another FMI 3.0 type or an array: a `--param` value as
+/// written, or an `.ssv` value printed as FMI 3.0 writes a start value.
+fn start_text(a: &Assignment) -> String {
+    if let Some(raw) = &a.raw {
+        return raw.clone();
+    }
+    match &a.value {
+        ParameterValue::Real(r) => format!("{r:?}"),
+        ParameterValue::Integer(i) => i.to_string(),
+        ParameterValue::Boolean(b) => b.to_string(),
+        ParameterValue::String(s) => s.clone(),
+    }
+}
+
+/// The values of `a` for `var` (of `d`), an array's elements from its space-separated text;
+/// the error says which element is wrong, or how many were expected.
+fn other_values(a: &Assignment, var: &ModelVariable, d: &ModelDescription) -> Result<Values> {
+    let count = element_count(var, d)?;
+    let text = start_text(a);
+    let mut values = Values::new(var.scalar_type, count).context("a Clock has no value")?;
+    let elements: Vec<&str> = if var.dimensions.is_empty() {
+        vec![text.as_str()]
+    } else {
+        text.split_whitespace().collect()
+    };
+    if elements.len() != count {
+        bail!(
+            "{} values given for an array of {count} ({:?}); give one per element, separated \
+             by spaces",
+            elements.len(),
+            d.shape(var)?
+        );
+    }
+    for (i, element) in elements.iter().enumerate() {
+        values
+            .parse_into(i, element)
+            .map_err(|why| anyhow::anyhow!("{why}"))?;
+    }
+    Ok(values)
 }
 
 fn real_value(a: &Assignment) -> Result<f64> {
@@ -122,12 +168,21 @@ fn settable<'m>(member: &'m Member, a: &Assignment) -> Result<(Kind, &'m ModelVa
             var.variability
         );
     }
-    let kind = kind_of(var)?;
+    if var.structural {
+        bail!(
+            "{}: a structural parameter (it sizes arrays): legsim's master takes array sizes \
+             from the structural parameters' start values and cannot change them (no \
+             Configuration Mode)",
+            context()
+        );
+    }
+    let kind = kind_of(var, d).with_context(context)?;
     match kind {
         Kind::Real => real_value(a).map(drop),
         Kind::Int => integer_value(a).map(drop),
         Kind::Bool => boolean_value(a).map(drop),
         Kind::Text => text_value(a).map(drop),
+        Kind::Other(_) => other_values(a, var, d).map(drop),
     }
     .with_context(context)?;
     Ok((kind, var))
@@ -185,6 +240,10 @@ fn apply_assignment(
             instance.set_boolean(&vr, &[i32::from(boolean_value(a).with_context(context)?)])
         }
         Kind::Text => instance.set_string(&vr, &[text_value(a).with_context(context)?.to_string()]),
+        Kind::Other(_) => {
+            let values = other_values(a, var, member.description()).with_context(context)?;
+            instance.set_values(&vr, &values)
+        }
     }
     .map_err(anyhow::Error::from)
     .with_context(context)

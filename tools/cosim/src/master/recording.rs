@@ -1,11 +1,13 @@
 //! The recorded columns: which instance buffer or coupling-stage read holds each value at a
-//! communication point.
+//! communication point. An FMI 3.0 array has a column per element, `instance.name[i]` or
+//! `instance.name[i,j,...]`: indices from 1, the last one fastest (row-major, the order of
+//! FMI 3.0's serialisation and of its get calls).
 
 use anyhow::{Context, Result, anyhow};
 use fmi2::Causality;
-use legsim_import::CallError;
+use legsim_import::{CallError, ScalarType};
 
-use super::buffers::{Buffers, Kind, Slot, kind_of};
+use super::buffers::{Buffers, Kind, Slot, element_count, kind_of};
 use super::members::{Member, member_index};
 use super::stages::{Link, Stage, unit_conversion};
 use crate::recorder::Cell;
@@ -38,7 +40,7 @@ fn default_columns(members: &[Member]) -> Vec<String> {
             m.description()
                 .variables
                 .iter()
-                .filter(|v| v.causality == Causality::Output)
+                .filter(|v| v.causality == Causality::Output && v.scalar_type != ScalarType::Clock)
                 .map(move |v| format!("{}.{}", m.name, m.system_name(&v.name)))
         })
         .collect()
@@ -62,7 +64,7 @@ fn stage_source(
         .filter(|(l, _)| {
             l.from == instance
                 && d.variables[l.output].value_reference == vr
-                && kind_of(&d.variables[l.output]).ok() == Some(kind)
+                && kind_of(&d.variables[l.output], d).ok() == Some(kind)
         })
         .find_map(|(l, &s)| {
             let deps: Vec<u32> = d
@@ -72,9 +74,7 @@ fn stage_source(
                 .collect();
             let set_later = reuse.stages[s..].iter().any(|stage| {
                 let w = &stage.writes[instance];
-                [&w.real_vrs, &w.int_vrs, &w.bool_vrs, &w.text_vrs]
-                    .iter()
-                    .any(|vrs| vrs.iter().any(|v| deps.contains(v)))
+                w.all_vrs().any(|v| deps.contains(&v))
             });
             let reads = &reuse.stages[s].reads[instance];
             let index = match kind {
@@ -82,6 +82,8 @@ fn stage_source(
                 Kind::Int => reads.int_vrs.iter().position(|&v| v == vr),
                 Kind::Bool => reads.bool_vrs.iter().position(|&v| v == vr),
                 Kind::Text => reads.text_vrs.iter().position(|&v| v == vr),
+                // Read by the recording itself (a stage's group holds other elements too).
+                Kind::Other(_) => None,
             }?;
             (!set_later).then_some(Source::Stage(s, instance, Slot { kind, index }))
         })
@@ -112,12 +114,31 @@ pub(super) fn build_recording(
     let mut columns = Vec::with_capacity(requested.len());
     for column in &requested {
         let (m, variable) = record_target(members, column)?;
-        // The header is always INSTANCE.VARIABLE (the contract's), also for a bare name.
-        columns.push(format!("{}.{variable}", members[m].name));
         let (_, var) = members[m]
             .variable(variable)
             .with_context(|| format!("--record {column:?}"))?;
-        let kind = kind_of(var)?;
+        let d = members[m].description();
+        let kind = kind_of(var, d).with_context(|| format!("--record {column:?}"))?;
+        // The header is always INSTANCE.VARIABLE (the contract's), also for a bare name.
+        let name = format!("{}.{variable}", members[m].name);
+        if let Kind::Other(_) = kind {
+            let shape = d.shape(var)?;
+            let count = element_count(var, d)?;
+            let first = buffers[m].slot_of(kind, var.value_reference, count);
+            for (k, label) in element_names(&name, &shape, !var.dimensions.is_empty()) {
+                columns.push(label);
+                sources.push(Source::Own(
+                    m,
+                    Slot {
+                        kind,
+                        index: first.index + k,
+                    },
+                ));
+                units.push(None);
+            }
+            continue;
+        }
+        columns.push(name);
         let source = stage_source(m, kind, var.value_reference, reuse, members)
             .unwrap_or_else(|| Source::Own(m, buffers[m].slot(kind, var.value_reference)));
         sources.push(source);
@@ -136,6 +157,28 @@ pub(super) fn build_recording(
         sources,
         units,
     })
+}
+
+/// The columns of a variable of `shape`, with each one's element offset: `name` alone for a
+/// scalar (`array` false), else `name[i,j,...]` for every element, indices from 1, the last
+/// fastest (row-major). A zero-size array has none.
+fn element_names(name: &str, shape: &[usize], array: bool) -> Vec<(usize, String)> {
+    if !array {
+        return vec![(0, name.to_owned())];
+    }
+    let count: usize = shape.iter().product();
+    (0..count)
+        .map(|k| {
+            let mut rest = k;
+            let mut index = vec![0; shape.len()];
+            for (i, &n) in shape.iter().enumerate().rev() {
+                index[i] = rest % n + 1;
+                rest /= n;
+            }
+            let index: Vec<String> = index.iter().map(usize::to_string).collect();
+            (k, format!("{name}[{}]", index.join(",")))
+        })
+        .collect()
 }
 
 /// The instance and variable of a `--record` column: `INSTANCE.VARIABLE`, or in a system of
@@ -177,5 +220,30 @@ impl Recording {
                 (Cell::Number(v), Some(linear)) => Cell::Number(linear.apply(v)),
                 (cell, _) => cell,
             })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::element_names;
+
+    #[test]
+    fn array_columns_are_row_major_from_one() {
+        let names: Vec<String> = element_names("s.A", &[2, 3], true)
+            .into_iter()
+            .map(|(_, n)| n)
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "s.A[1,1]", "s.A[1,2]", "s.A[1,3]", "s.A[2,1]", "s.A[2,2]", "s.A[2,3]"
+            ]
+        );
+        assert_eq!(
+            element_names("s.y", &[3], true)[2],
+            (2, "s.y[3]".to_owned())
+        );
+        assert_eq!(element_names("s.x", &[], false), [(0, "s.x".to_owned())]);
+        assert!(element_names("s.z", &[0, 4], true).is_empty());
     }
 }

@@ -6,7 +6,7 @@ use fmi2::Causality;
 use legsim_import::{CallError, ModelDescription, ModelVariable};
 
 use super::Coupling;
-use super::buffers::{Buffers, Kind, Slot, kind_of};
+use super::buffers::{Buffers, Kind, Slot, element_count, kind_of};
 use super::members::{Member, member_index};
 use crate::ssp::{LinearTransformation, SystemStructure};
 use legsim_import::component::Instance;
@@ -21,6 +21,8 @@ pub(super) struct Copy {
     pub(super) to_slot: Slot,
     /// The connection's transformation (Real copies only).
     pub(super) linear: Option<LinearTransformation>,
+    /// The values it copies: 1, or an array's elements ([`Kind::Other`] only).
+    pub(super) count: usize,
 }
 
 /// A set of connections executed together.
@@ -69,6 +71,12 @@ impl Stage {
                 Kind::Bool => dst.boolean[c.to_slot.index] = src.boolean[c.from_slot.index],
                 // In place: allocates only when a longer text than before arrives.
                 Kind::Text => dst.text[c.to_slot.index].clone_from(&src.text[c.from_slot.index]),
+                Kind::Other(ty) => {
+                    let from = &src.group(ty).values;
+                    let to = &mut dst.group_mut(ty).values;
+                    // One kind on both sides (resolve_links), so one variant: always copied.
+                    to.copy_from(c.to_slot.index, from, c.from_slot.index, c.count);
+                }
             }
         }
         Ok(())
@@ -142,18 +150,31 @@ pub(super) fn resolve_links(
         if in_var.causality != Causality::Input {
             bail!("{}: {} is not an input", context(), c.end);
         }
-        if kind_of(out_var)? != kind_of(in_var)? {
+        let (from_d, to_d) = (members[from].description(), members[to].description());
+        let out_kind = kind_of(out_var, from_d).with_context(context)?;
+        if out_kind != kind_of(in_var, to_d).with_context(context)? {
             bail!(
-                "{}: the types differ ({:?} vs {:?})",
+                "{}: the types differ ({} is {}, {} is {}); a connection joins variables of one type",
                 context(),
-                out_var.scalar_type,
-                in_var.scalar_type
+                c.start,
+                type_name(out_var, from_d),
+                c.end,
+                type_name(in_var, to_d)
+            );
+        }
+        let (out_shape, in_shape) = (from_d.shape(out_var)?, to_d.shape(in_var)?);
+        if out_shape != in_shape {
+            bail!(
+                "{}: the array sizes differ ({} is {out_shape:?}, {} is {in_shape:?})",
+                context(),
+                c.start,
+                c.end
             );
         }
         if links.iter().any(|l: &Link| l.to == to && l.input == input) {
             bail!("{}: {} already has a connection", context(), c.end);
         }
-        if c.linear.is_some() && kind_of(out_var)? != Kind::Real {
+        if c.linear.is_some() && out_kind != Kind::Real {
             bail!(
                 "{}: ssc:LinearTransformation needs Real connectors; {} is {:?}",
                 context(),
@@ -162,7 +183,7 @@ pub(super) fn resolve_links(
             );
         }
         let converted = match (c.linear, convert_units) {
-            (None, true) if kind_of(out_var)? == Kind::Real => unit_conversion(
+            (None, true) if out_kind == Kind::Real => unit_conversion(
                 (out_var, members[from].description()),
                 (in_var, members[to].description()),
             )
@@ -179,6 +200,20 @@ pub(super) fn resolve_links(
         });
     }
     Ok(links)
+}
+
+/// A variable's type for a message: its element name in its FMU's FMI version (`Float32`,
+/// `Integer`, ...), the version when it is an Enumeration (FMI 2.0 moves Integers, FMI 3.0
+/// Int64s), and the sizes of an array.
+fn type_name(variable: &ModelVariable, d: &ModelDescription) -> String {
+    let mut name = variable.scalar_type.element_name(&d.fmi_version).to_owned();
+    if variable.scalar_type == legsim_import::ScalarType::Enumeration {
+        name = format!("an FMI {} {name}", d.fmi_version);
+    }
+    match d.shape(variable) {
+        Ok(shape) if !variable.dimensions.is_empty() => format!("{name} array {shape:?}"),
+        _ => name,
+    }
 }
 
 /// The conversion of a value in `from`'s unit into `to`'s, from the units' `<BaseUnit>`s in
@@ -329,15 +364,26 @@ pub(super) fn build_stages(
     for (link, &s) in links.iter().zip(stages_of) {
         let out_var = &members[link.from].description().variables[link.output];
         let in_var = &members[link.to].description().variables[link.input];
+        let (from_d, to_d) = (
+            members[link.from].description(),
+            members[link.to].description(),
+        );
+        let count = element_count(out_var, from_d)?;
         let stage = &mut stages[s];
-        let from_slot = stage.reads[link.from].slot(kind_of(out_var)?, out_var.value_reference);
-        let to_slot = stage.writes[link.to].slot(kind_of(in_var)?, in_var.value_reference);
+        let from_slot = stage.reads[link.from].slot_of(
+            kind_of(out_var, from_d)?,
+            out_var.value_reference,
+            count,
+        );
+        let to_slot =
+            stage.writes[link.to].slot_of(kind_of(in_var, to_d)?, in_var.value_reference, count);
         stage.copies.push(Copy {
             from: link.from,
             from_slot,
             to: link.to,
             to_slot,
             linear: link.linear,
+            count,
         });
     }
     Ok(stages)
