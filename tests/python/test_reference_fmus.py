@@ -14,10 +14,18 @@ fmi2Terminated true; FMI 3.0: terminateSimulation). fmpy then records one more r
 fmi2LastSuccessfulTime (FMI 2.0) or the step's end (FMI 3.0), and stops; `legsim run` must do
 the same, exit 0 and say which instance ended the run and when.
 
-Each runs the same inside an SSP system (an unpacked directory and an .ssp archive) as alone.
+Feedthrough feeds every variable type of its FMI version through (FMI 3.0: Float32, Float64,
+Int8 to UInt64, Boolean, String, Binary, Enumeration; FMI 2.0: Real, Integer, Boolean, String,
+Enumeration): each output equals fmpy's at its defaults and with a value other than the default
+given to every input (`--param` beside fmpy's start_values). fmpy's simulate_fmu records no
+String or Binary column, so the test reads those from the FMU fmpy runs, at every row fmpy
+records, and compares them as text (legsim records a Binary as lowercase hex); Int64, UInt64
+and FMI 3.0 Enumeration values are compared as exact integers. StateSpace (FMI 3.0 arrays whose
+sizes are structural parameters) has a column per element, `StateSpace.y[i]`, which equal
+fmpy's array element by element; a structural parameter given with `--param` is refused by
+name. Clocks (FMI 3.0 clocks, Scheduled Execution only) is refused by name, exit non-zero.
 
-Not here yet (issue 29): Feedthrough (types other than Float64, Int32, Boolean, String),
-StateSpace (arrays) and Clocks.
+Each runs the same inside an SSP system (an unpacked directory and an .ssp archive) as alone.
 """
 
 import csv
@@ -29,10 +37,30 @@ import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 REFERENCE = ROOT.parent / "shared" / "tools" / "reference-fmus"
-RUNS = [("fmi2", m) for m in ["BouncingBall", "Dahlquist", "VanDerPol", "Stair", "Resource"]] + [
-    ("fmi3", m) for m in ["BouncingBall", "Dahlquist", "VanDerPol", "Stair", "Resource"]
-]
+BOTH = ["BouncingBall", "Dahlquist", "VanDerPol", "Stair", "Resource", "Feedthrough"]
+RUNS = [("fmi2", m) for m in BOTH] + [("fmi3", m) for m in BOTH + ["StateSpace"]]
 TOLERANCE = 1e-12
+TEXT_TYPES = {"String", "Binary"}
+# Values other than the FMUs' defaults for every Feedthrough input: (legsim's --param text,
+# fmpy's start value).
+FEEDTHROUGH_INPUTS = {
+    "Float32_continuous_input": ("0.1", 0.1),
+    "Float32_discrete_input": ("-2.5e-3", -2.5e-3),
+    "Float64_continuous_input": ("0.30000000000000004", 0.1 + 0.2),
+    "Float64_discrete_input": ("-1e300", -1e300),
+    "Int8_input": ("-128", -128),
+    "UInt8_input": ("255", 255),
+    "Int16_input": ("-32768", -32768),
+    "UInt16_input": ("65535", 65535),
+    "Int32_input": ("-2147483648", -2147483648),
+    "UInt32_input": ("4294967295", 4294967295),
+    "Int64_input": ("-9223372036854775807", -9223372036854775807),
+    "UInt64_input": ("18446744073709551615", 18446744073709551615),
+    "Boolean_input": ("true", True),
+    "String_input": ('a, "quoted" text', 'a, "quoted" text'),
+    "Binary_input": ("00ff10", "00ff10"),  # fmpy takes a Binary start value as hex too
+    "Enumeration_input": ("2", 2),
+}
 
 
 def reference_fmu(version, model):
@@ -45,43 +73,210 @@ def reference_fmu(version, model):
     return path
 
 
-def read_legsim_csv(path):
-    """column -> values, the instance prefix (`Model.`) dropped from each column name."""
+def read_legsim_csv(path, texts=()):
+    """column -> values, the instance prefix (`Model.`) dropped from each column name: the
+    columns named in `texts` as their cells' texts, the others as floats."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header = [name.split(".", 1)[-1] for name in rows[0]]
-    values = np.array([[float(x) for x in row] for row in rows[1:]])
-    return {name: values[:, i] for i, name in enumerate(header)}
+    cells = {name: [row[i] for row in rows[1:]] for i, name in enumerate(header)}
+    return {name: c if name in texts else np.array([float(x) for x in c])
+            for name, c in cells.items()}
 
 
-@pytest.mark.parametrize("version,model", RUNS, ids=[f"{v}-{m}" for v, m in RUNS])
-def test_equal_to_fmpy(legsim, tmp_path, version, model):
-    fmpy = pytest.importorskip("fmpy")
-    fmu = reference_fmu(version, model)
-    out = tmp_path / f"{model}.csv"
-    experiment = fmpy.read_model_description(str(fmu)).defaultExperiment
+def text_outputs(description):
+    """The String and Binary outputs: fmpy's simulate_fmu records neither."""
+    return [v for v in description.modelVariables
+            if v.causality == "output" and v.type in TEXT_TYPES]
+
+
+def fmpy_run(fmpy, fmu, step, start_values, texts, monkeypatch):
+    """fmpy.simulate_fmu's result, and the text outputs' values at each row it records, read
+    from the FMU it runs as its recorder samples (a Binary as lowercase hex)."""
+    recorded = {v.name: [] for v in texts}
+    sample = fmpy.simulation.Recorder.sample
+
+    def sample_texts(recorder, time, force=False):
+        sample(recorder, time, force)
+        for v in texts:
+            value = getattr(recorder.fmu, "get" + v.type)([v.valueReference])[0]
+            value = value.hex() if v.type == "Binary" else value
+            recorded[v.name].append(value.decode() if isinstance(value, bytes) else value)
+
+    monkeypatch.setattr(fmpy.simulation.Recorder, "sample", sample_texts)
+    result = fmpy.simulate_fmu(str(fmu), output_interval=step, start_values=start_values)
+    return result, recorded
+
+
+def exact_integers(description, variable):
+    """Whether a float cannot hold every value of the variable's type (compared as integers)."""
+    fmi3 = description.fmiVersion.startswith("3.")
+    return variable.type in {"Int64", "UInt64"} or (fmi3 and variable.type == "Enumeration")
+
+
+def compare_with_fmpy(model, description, out, theirs, their_texts):
+    """Asserts that every output fmpy records (and every text output) equals legsim's; an array
+    element by element (`name[i,j]`, from 1, row-major). The largest difference per column."""
+    variables = {v.name: v for v in description.modelVariables}
+    ours = read_legsim_csv(out, texts=their_texts.keys())
+    assert len(ours["time"]) == len(theirs), (len(ours["time"]), len(theirs))
+    # An FMI 3.0 <Alias> (BouncingBall's h_ft) is the variable it aliases: fmpy records it as a
+    # column of its own, legsim records the variable once.
+    aliases = {v.name: v.alias.name for v in description.modelVariables
+               if isinstance(getattr(v, "alias", None), fmpy_variable_type())}
+    worst_of = {}
+    for name in theirs.dtype.names:
+        values = theirs[name]
+        shape = values.shape[1:]
+        for index in np.ndindex(*shape):
+            column = aliases.get(name, name)
+            if shape:
+                column += "[" + ",".join(str(i + 1) for i in index) + "]"
+            b = values[(slice(None), *index)]
+            if name in variables and exact_integers(description, variables[name]):
+                a = [int(x) for x in read_cells(out, column)]
+                assert a == [int(x) for x in b], f"{model} {column}: {a[:3]} != {list(b[:3])}"
+                worst_of[column] = 0.0
+                continue
+            a, b = ours[column], b.astype(float)
+            scale = max(1.0, float(np.max(np.abs(b))))
+            worst = float(np.max(np.abs(a - b))) / scale
+            assert worst <= TOLERANCE, f"{model} {column}: largest difference {worst:.3e}"
+            worst_of[column] = worst
+    for name, texts in their_texts.items():
+        assert ours[name] == texts, f"{model} {name}: {ours[name][:3]} != {texts[:3]}"
+        worst_of[name] = 0.0
+    print(model, worst_of)
+    return worst_of
+
+
+def fmpy_variable_type():
+    import fmpy.model_description
+
+    return fmpy.model_description.ModelVariable
+
+
+def read_cells(path, column):
+    """The texts of one column (`column` without the instance prefix)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    i = [name.split(".", 1)[-1] for name in rows[0]].index(column)
+    return [row[i] for row in rows[1:]]
+
+
+def run_step(fmpy, description, version):
+    """The step both tools are given (see the module docstring)."""
+    experiment = description.defaultExperiment
     step = float(experiment.stepSize) if experiment and experiment.stepSize else None
     if step is None and version == "fmi3":
         step = fmpy.util.auto_interval(float(experiment.stopTime) - float(experiment.startTime))
+    return step
+
+
+@pytest.mark.parametrize("version,model", RUNS, ids=[f"{v}-{m}" for v, m in RUNS])
+def test_equal_to_fmpy(legsim, tmp_path, monkeypatch, version, model):
+    fmpy = pytest.importorskip("fmpy")
+    fmu = reference_fmu(version, model)
+    out = tmp_path / f"{model}.csv"
+    description = fmpy.read_model_description(str(fmu))
+    step = run_step(fmpy, description, version)
     given = ["--step", str(step)] if step else []
     run = subprocess.run([str(legsim), "run", str(fmu), "--out", str(out), *given],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
-    ours = read_legsim_csv(out)
-    theirs = fmpy.simulate_fmu(str(fmu), output_interval=step)  # None: fmpy's own default
-    assert len(ours["time"]) == len(theirs), (len(ours["time"]), len(theirs))
-    # An FMI 3.0 <Alias> (BouncingBall's h_ft) is the variable it aliases: fmpy records it as a
-    # column of its own, legsim records the variable once.
-    aliases = {v.name: v.alias.name for v in fmpy.read_model_description(str(fmu)).modelVariables
-               if isinstance(getattr(v, "alias", None), fmpy.model_description.ModelVariable)}
-    for name in theirs.dtype.names:
-        a, b = ours[aliases.get(name, name)], theirs[name].astype(float)
-        scale = max(1.0, float(np.max(np.abs(b))))
-        worst = float(np.max(np.abs(a - b))) / scale
-        assert worst <= TOLERANCE, f"{model} {name}: largest difference {worst:.3e}"
+    theirs, texts = fmpy_run(fmpy, fmu, step, {}, text_outputs(description), monkeypatch)
+    compare_with_fmpy(model, description, out, theirs, texts)
     if model == "Stair":
         assert "instance 'Stair' ended the simulation at t = 9 s" in run.stderr, run.stderr
-        assert ours["time"][-1] == 9.0
+        assert read_legsim_csv(out)["time"][-1] == 9.0
+    if model == "StateSpace":
+        assert run.stdout == "" and "3 columns" in run.stderr, run.stderr
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_feedthrough_with_every_input_set(legsim, tmp_path, monkeypatch, version):
+    """Every Feedthrough input given a value other than its default (`--param` in legsim,
+    start_values in fmpy): every output equals fmpy's, so each type's setter and getter moved
+    the value through, text and hex included."""
+    fmpy = pytest.importorskip("fmpy")
+    fmu = reference_fmu(version, "Feedthrough")
+    description = fmpy.read_model_description(str(fmu))
+    declared = {v.name for v in description.modelVariables}
+    inputs = {k: v for k, v in FEEDTHROUGH_INPUTS.items() if k in declared}
+    assert len(inputs) == (16 if version == "fmi3" else 6), sorted(inputs)
+    step = run_step(fmpy, description, version)
+    out = tmp_path / "Feedthrough.csv"
+    params = [a for name, (text, _) in inputs.items() for a in ("--param", f"{name}={text}")]
+    given = ["--step", str(step)] if step else []
+    run = subprocess.run([str(legsim), "run", str(fmu), "--out", str(out), *given, *params],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    start = {name: value for name, (_, value) in inputs.items()}
+    theirs, texts = fmpy_run(fmpy, fmu, step, start, text_outputs(description), monkeypatch)
+    compare_with_fmpy("Feedthrough", description, out, theirs, texts)
+    # Not only equal to fmpy: the values given came through (no default passes this).
+    ours = read_legsim_csv(out, texts=texts.keys())
+    assert ours["String_output"][-1] == 'a, "quoted" text'
+    assert ours["Int32_output"][-1] == -2147483648.0
+    if version == "fmi3":
+        assert ours["Binary_output"][-1] == "00ff10"
+        assert read_cells(out, "UInt64_output")[-1] == "18446744073709551615"
+
+
+@pytest.mark.parametrize("param,refusal", [
+    ("Int8_input=128", '"128" is not a value of type Int8'),
+    ("UInt16_input=-1", '"-1" is not a value of type UInt16'),
+    ("Binary_input=abc", '"abc" is not a Binary value'),
+    ("Boolean_input=maybe", '"maybe") is not a Boolean'),
+])
+def test_feedthrough_refuses_a_value_outside_its_type(legsim, param, refusal):
+    fmu = reference_fmu("fmi3", "Feedthrough")
+    run = subprocess.run([str(legsim), "run", str(fmu), "--param", param],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode != 0 and run.stdout == ""
+    assert refusal in run.stderr and param.split("=")[0] in run.stderr, run.stderr
+
+
+def test_statespace_structural_parameter_is_refused_and_arrays_take_parameters(legsim, tmp_path):
+    """A structural parameter (`n`, the states) is refused by name; an array parameter takes
+    one value per element (A's first element doubled changes y[1] only), and a wrong count is
+    refused saying how many it needs."""
+    fmu = reference_fmu("fmi3", "StateSpace")
+
+    def run(*args):
+        return subprocess.run([str(legsim), "run", str(fmu), "--stop-time", "1", "--step", "0.5",
+                               *args], capture_output=True, text=True, timeout=60)
+
+    refused = run("--param", "n=2")
+    assert refused.returncode != 0
+    assert "StateSpace.n: a structural parameter" in refused.stderr, refused.stderr
+    short = run("--param", "A=2 0 0")
+    assert short.returncode != 0
+    assert "3 values given for an array of 9 ([3, 3])" in short.stderr, short.stderr
+    plain, doubled = tmp_path / "plain.csv", tmp_path / "doubled.csv"
+    assert run("--out", str(plain)).returncode == 0
+    assert run("--out", str(doubled), "--param", "A=2 0 0 0 1 0 0 0 1").returncode == 0
+    a, b = read_legsim_csv(plain), read_legsim_csv(doubled)
+    assert list(a) == ["time", "y[1]", "y[2]", "y[3]"]
+    assert b["y[1]"][-1] > a["y[1]"][-1]
+    assert (b["y[2]"] == a["y[2]"]).all() and (b["y[3]"] == a["y[3]"]).all()
+
+
+def test_clocks_are_refused_by_name(legsim, tmp_path):
+    """Clocks.fmu (FMI 3.0 clocks; Scheduled Execution its only interface) is refused before
+    anything runs: the message names the file, what is not supported and the clocked
+    variables; no CSV is written."""
+    fmu = reference_fmu("fmi3", "Clocks")
+    out = tmp_path / "clocks.csv"
+    run = subprocess.run([str(legsim), "run", str(fmu), "--out", str(out)],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode != 0
+    said = ("Clocks.fmu: clocked variables (Clock type, `clocks` attribute) are not supported "
+            "by legsim's master")
+    assert said in run.stderr, run.stderr
+    assert "without event mode" in run.stderr and "Scheduled Execution" in run.stderr
+    assert "inClock1" in run.stderr and "totalInClockTicks" in run.stderr
+    assert not out.exists()
 
 
 SSD = """<?xml version="1.0" encoding="UTF-8"?>
