@@ -331,3 +331,81 @@ def test_inside_an_ssp_as_alone(legsim, tmp_path, version, model):
         assert inside == alone, f"{model} in an SSP {name} differs from the FMU alone"
         if model == "Stair":
             assert "instance 'Stair' ended the simulation at t = 9 s" in said, said
+
+
+TWO = """<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
+    version="1.0" name="chain">
+  <ssd:System name="chain">
+    <ssd:Elements>
+      <ssd:Component name="a" source="resources/Feedthrough.fmu"/>
+      <ssd:Component name="b" source="resources/Feedthrough.fmu"/>
+    </ssd:Elements>
+    <ssd:Connections>
+{connections}
+    </ssd:Connections>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0" stopTime="0.1"/>
+</ssd:SystemStructureDescription>
+"""
+
+
+def feedthrough_chain(tmp_path, version, pairs):
+    """Two Feedthrough instances, a's outputs connected to b's inputs as `pairs` says."""
+    import shutil
+
+    system = tmp_path / "chain"
+    (system / "resources").mkdir(parents=True)
+    shutil.copy(reference_fmu(version, "Feedthrough"), system / "resources" / "Feedthrough.fmu")
+    connections = "\n".join(
+        f'      <ssd:Connection startElement="a" startConnector="{o}" endElement="b" '
+        f'endConnector="{i}"/>' for o, i in pairs)
+    (system / "SystemStructure.ssd").write_text(TWO.format(connections=connections))
+    return system
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_feedthrough_to_feedthrough_in_an_ssp(legsim, tmp_path, version):
+    """In an SSP system with a second Feedthrough, a's output of every type connected to b's
+    input of the same type: with a's inputs set (`--param a.X=...`), b's outputs are a's, cell
+    for cell (b feeds them straight through within the step, Jacobi coupling reads a first);
+    b's inputs then hold the values given, not b's defaults."""
+    fmpy = pytest.importorskip("fmpy")
+    fmu = reference_fmu(version, "Feedthrough")
+    description = fmpy.read_model_description(str(fmu))
+    inputs = [v.name for v in description.modelVariables if v.causality == "input"]
+    pairs = [(i.replace("_input", "_output"), i) for i in inputs]
+    system = feedthrough_chain(tmp_path, version, pairs)
+    params = [a for name in inputs for a in ("--param", f"a.{name}={FEEDTHROUGH_INPUTS[name][0]}")]
+    out = tmp_path / "chain.csv"
+    run = subprocess.run([str(legsim), "run", str(system), "--step", "0.05", "--out", str(out),
+                          *params], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    with open(out, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 3
+    for o, _ in pairs:
+        for row in rows:
+            assert row[f"b.{o}"] == row[f"a.{o}"], (o, row[f"a.{o}"], row[f"b.{o}"])
+    assert rows[-1]["b.String_output"] == 'a, "quoted" text'
+    assert rows[-1]["b.Int32_output"] == "-2147483648.0"
+    if version == "fmi3":
+        assert rows[-1]["b.Binary_output"] == "00ff10"
+        assert rows[-1]["b.UInt64_output"] == "18446744073709551615"
+        assert rows[-1]["b.Int8_output"] == "-128.0"
+
+
+@pytest.mark.parametrize("version,output,input_,types", [
+    ("fmi3", "Float32_continuous_output", "Int8_input", "is Float32, b.Int8_input is Int8"),
+    ("fmi3", "Int64_output", "Enumeration_input", "is Int64, b.Enumeration_input is an FMI 3.0 Enumeration"),
+    ("fmi3", "Binary_output", "String_input", "is Binary, b.String_input is String"),
+    ("fmi2", "Int32_output", "Float64_continuous_input", "is Integer, b.Float64_continuous_input is Real"),
+])
+def test_a_connection_between_mismatched_types_is_refused_by_name(legsim, tmp_path, version,
+                                                                   output, input_, types):
+    system = feedthrough_chain(tmp_path, version, [(output, input_)])
+    run = subprocess.run([str(legsim), "run", str(system), "--step", "0.05"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode != 0 and run.stdout == ""
+    assert f"connection a.{output} -> b.{input_}: the types differ (a.{output} {types})" \
+        in run.stderr, run.stderr
