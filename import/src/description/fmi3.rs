@@ -346,3 +346,114 @@ impl ModelDescription {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::{Dimension, ModelDescription, ScalarType};
+    use legsim_model::Causality;
+
+    /// A description in the Reference FMUs' form, `variables` its ModelVariables.
+    fn md(variables: &str) -> String {
+        format!(
+            r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{{t}}">
+  <CoSimulation modelIdentifier="M"/>
+  <ModelVariables>{variables}</ModelVariables>
+</fmiModelDescription>"#
+        )
+    }
+
+    #[test]
+    fn every_type_of_the_standard_is_read_with_its_start() {
+        let types = [
+            ("Float32", ScalarType::Float32),
+            ("Float64", ScalarType::Real),
+            ("Int8", ScalarType::Int8),
+            ("UInt8", ScalarType::UInt8),
+            ("Int16", ScalarType::Int16),
+            ("UInt16", ScalarType::UInt16),
+            ("Int32", ScalarType::Integer),
+            ("UInt32", ScalarType::UInt32),
+            ("Int64", ScalarType::Int64),
+            ("UInt64", ScalarType::UInt64),
+            ("Boolean", ScalarType::Boolean),
+            ("Enumeration", ScalarType::Enumeration),
+        ];
+        let mut xml: String = types
+            .iter()
+            .enumerate()
+            .map(|(vr, (t, _))| {
+                format!(r#"<{t} name="{t}_in" valueReference="{vr}" causality="input" start="1"/>"#)
+            })
+            .collect();
+        xml.push_str(
+            r#"<String name="s" valueReference="20" causality="input"><Start value="a b"/></String>
+            <Binary name="b" valueReference="21" causality="output"><Start value="666f6f"/></Binary>"#,
+        );
+        let d = ModelDescription::parse_fmi3(&md(&xml)).unwrap();
+        for ((t, ty), v) in types.iter().zip(&d.variables) {
+            assert_eq!((v.name.as_str(), v.scalar_type), (&*format!("{t}_in"), *ty));
+            assert_eq!(v.start.as_deref(), Some("1"));
+            assert!(v.dimensions.is_empty() && v.clocks.is_empty() && !v.structural);
+            assert_eq!(v.scalar_type.element_name("3.0"), *t);
+        }
+        let (s, b) = (&d.variables[12], &d.variables[13]);
+        assert_eq!(
+            (s.scalar_type, s.start.as_deref()),
+            (ScalarType::String, Some("a b"))
+        );
+        assert_eq!(
+            (b.scalar_type, b.start.as_deref()),
+            (ScalarType::Binary, Some("666f6f"))
+        );
+        assert!(d.clocked_variables().is_empty());
+    }
+
+    #[test]
+    fn arrays_have_fixed_and_structural_dimensions() {
+        let d = ModelDescription::parse_fmi3(&md(r#"
+            <UInt64 name="n" valueReference="1" causality="structuralParameter" variability="fixed" start="3"/>
+            <Float64 name="A" valueReference="2" causality="parameter" variability="fixed" start="1 2 3 4 5 6">
+              <Dimension start="2"/><Dimension valueReference="1"/>
+            </Float64>
+            <String name="names" valueReference="3" causality="parameter" variability="fixed">
+              <Dimension start="2"/><Start value="x"/><Start value="y"/>
+            </String>
+            <Float64 name="bad" valueReference="4" causality="output">
+              <Dimension valueReference="2"/>
+            </Float64>"#))
+        .unwrap();
+        let n = &d.variables[0];
+        assert!(n.structural && n.causality == Causality::Parameter);
+        let a = &d.variables[1];
+        assert_eq!(a.dimensions, [Dimension::Fixed(2), Dimension::Parameter(1)]);
+        assert_eq!(d.shape(a).unwrap(), [2, 3]);
+        assert_eq!(d.shape(n).unwrap(), Vec::<usize>::new());
+        assert_eq!(d.variables[2].start.as_deref(), Some("x y"));
+        // A size that is no whole number (A's start is a list) is an error naming both.
+        let why = d.shape(&d.variables[3]).unwrap_err().to_string();
+        assert!(
+            why.contains("\"bad\", Dimension 1") && why.contains("A"),
+            "{why}"
+        );
+    }
+
+    #[test]
+    fn a_dimension_needs_one_size_and_clocks_are_named() {
+        let both = md(
+            r#"<Float64 name="x" valueReference="1"><Dimension start="2" valueReference="3"/></Float64>"#,
+        );
+        let why = format!("{:#}", ModelDescription::parse_fmi3(&both).unwrap_err());
+        assert!(
+            why.contains("\"x\"") && why.contains("exactly one"),
+            "{why}"
+        );
+        let d = ModelDescription::parse_fmi3(&md(r#"
+            <Clock name="tick" valueReference="1" causality="input" intervalVariability="constant"/>
+            <Int32 name="count" valueReference="2" causality="output" clocks="1"/>
+            <Int32 name="free" valueReference="3" causality="output"/>"#))
+        .unwrap();
+        assert_eq!(d.variables[0].scalar_type, ScalarType::Clock);
+        assert_eq!(d.variables[1].clocks, [1]);
+        assert_eq!(d.clocked_variables(), ["tick", "count"]);
+    }
+}
