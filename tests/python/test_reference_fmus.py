@@ -297,7 +297,8 @@ SSD = """<?xml version="1.0" encoding="UTF-8"?>
 def test_inside_an_ssp_as_alone(legsim, tmp_path, version, model):
     """Each Reference FMU as the one component of an SSP system (an unpacked SSP directory and
     the same as an .ssp archive), its DefaultExperiment the FMU's: the results equal, byte for
-    byte, those of the FMU run alone (which test_equal_to_fmpy holds equal to fmpy's)."""
+    byte, those of the FMU run alone (which test_equal_to_fmpy holds equal to fmpy's); and
+    beside a second FMU in one system, its columns equal, cell for cell, those alone."""
     import shutil
     import zipfile
 
@@ -331,6 +332,27 @@ def test_inside_an_ssp_as_alone(legsim, tmp_path, version, model):
         assert inside == alone, f"{model} in an SSP {name} differs from the FMU alone"
         if model == "Stair":
             assert "instance 'Stair' ended the simulation at t = 9 s" in said, said
+    # With a second FMU beside it (Feedthrough of the same FMI version; Dahlquist beside
+    # Feedthrough), the model's columns are still those of the FMU alone, cell for cell.
+    second = "Dahlquist" if model == "Feedthrough" else "Feedthrough"
+    shutil.copy(reference_fmu(version, second), system / "resources" / f"{second}.fmu")
+    component = f'<ssd:Component name="{model}" source="resources/{model}.fmu"'
+    ssd = SSD.format(model=model, start=start, stop=stop).replace(
+        component, f'<ssd:Component name="{second}" source="resources/{second}.fmu"/>\n'
+                   f'      {component}')
+    (system / "SystemStructure.ssd").write_text(ssd)
+    both, said = run(system, "two")
+    if model == "Stair":
+        assert "instance 'Stair' ended the simulation at t = 9 s" in said, said
+
+    def columns(text, prefix):
+        rows = list(csv.reader(text.decode().splitlines()))
+        keep = [i for i, n in enumerate(rows[0]) if n == "time" or n.startswith(prefix)]
+        return [[row[i] for i in keep] for row in rows]
+
+    assert columns(both, f"{model}.") == columns(alone, f"{model}."), \
+        f"{model} beside {second} differs from the FMU alone"
+    assert any(n.startswith(f"{second}.") for n in both.decode().splitlines()[0].split(","))
 
 
 TWO = """<?xml version="1.0" encoding="UTF-8"?>
