@@ -92,7 +92,8 @@ fn a_number_for_a_string_and_a_string_to_a_real_are_refused_by_name() {
         run_system(&dir, &RunOptions::default()).unwrap_err()
     );
     assert!(
-        e.contains("a.message -> b.u") && e.contains("the types differ (String vs Real)"),
+        e.contains("a.message -> b.u")
+            && e.contains("the types differ (a.message is String, b.u is Real)"),
         "{e}"
     );
 }
