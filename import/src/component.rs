@@ -147,6 +147,7 @@ impl Fmu {
         let description =
             ModelDescription::parse_fmi3(&xml).with_context(|| path.display().to_string())?;
         refuse_clocks(path, &description)?;
+        check_shapes(&description).with_context(|| path.display().to_string())?;
         let library = load_fmi3(&root, &description).with_context(|| path.display().to_string())?;
         Ok(Fmu {
             description,
@@ -213,6 +214,19 @@ fn refuse_clocks(path: &Path, description: &ModelDescription) -> Result<()> {
         clocked.len(),
         clocked.join(", ")
     )
+}
+
+/// Every array's sizes can be known before anything runs (a `<Dimension valueReference>`
+/// names a variable with a whole `start`): the error names the variable and the dimension.
+fn check_shapes(description: &ModelDescription) -> Result<()> {
+    for v in description
+        .variables
+        .iter()
+        .filter(|v| !v.dimensions.is_empty())
+    {
+        description.shape(v)?;
+    }
+    Ok(())
 }
 
 fn load_fmi3(root: &Path, description: &ModelDescription) -> Result<fmi3::Library> {

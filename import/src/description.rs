@@ -3,7 +3,9 @@
 //! text by [`ModelDescription::parse_fmi3`], and [`ModelDescription::read`] picks by the
 //! `fmiVersion` attribute. FMI 3.0 is read into the same shape: `guid` holds the
 //! instantiation token, `Float64` is [`ScalarType::Real`] and `Int32` is
-//! [`ScalarType::Integer`], value references are kept as declared.
+//! [`ScalarType::Integer`], its other types keep their names (`Float32`, `Int8` to `UInt64`,
+//! `Binary`, `Clock`), value references are kept as declared; an array variable carries its
+//! [`Dimension`]s ([`ModelDescription::shape`] gives its sizes), a clocked one its clocks.
 //!
 //! Beyond what a master uses, a description also carries what the file declares for reports
 //! such as `legsim info` ([`Declared`]: metadata, the interface elements' attributes as

@@ -240,7 +240,7 @@ def test_feedthrough_refuses_a_value_outside_its_type(legsim, param, refusal):
 def test_statespace_structural_parameter_is_refused_and_arrays_take_parameters(legsim, tmp_path):
     """A structural parameter (`n`, the states) is refused by name; an array parameter takes
     one value per element (A's first element doubled changes y[1] only), and a wrong count is
-    refused saying how many it needs."""
+    refused saying how many it needs; `--record` takes one element by its column's name."""
     fmu = reference_fmu("fmi3", "StateSpace")
 
     def run(*args):
@@ -260,6 +260,14 @@ def test_statespace_structural_parameter_is_refused_and_arrays_take_parameters(l
     assert list(a) == ["time", "y[1]", "y[2]", "y[3]"]
     assert b["y[1]"][-1] > a["y[1]"][-1]
     assert (b["y[2]"] == a["y[2]"]).all() and (b["y[3]"] == a["y[3]"]).all()
+    # One element by its name (`A[2,2]`'s comma is inside its brackets, not between columns).
+    some = tmp_path / "some.csv"
+    assert run("--out", str(some), "--record", "y[2],A[2,2]").returncode == 0
+    c = read_legsim_csv(some)
+    assert list(c) == ["time", "y[2]", "A[2,2]"]
+    assert (c["y[2]"] == a["y[2]"]).all() and (c["A[2,2]"] == 1.0).all()
+    outside = run("--record", "y[4]")
+    assert outside.returncode != 0 and "y is an array of [3]" in outside.stderr, outside.stderr
 
 
 def test_clocks_are_refused_by_name(legsim, tmp_path):

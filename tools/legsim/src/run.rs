@@ -26,8 +26,9 @@ pub struct Args {
     /// Apply the parameter bindings whose ssv:ParameterSet has this name.
     #[arg(long, value_name = "NAME")]
     pub parameter_set: Option<String>,
-    /// Columns to record, INSTANCE.VARIABLE separated by commas (default: every output).
-    #[arg(long, value_delimiter = ',', value_name = "A.B,C.D")]
+    /// Columns to record, INSTANCE.VARIABLE separated by commas (default: every output); an
+    /// FMI 3.0 array NAME records every element, NAME[i,j] one (indices from 1).
+    #[arg(long, value_name = "A.B,C.D")]
     pub record: Option<Vec<String>>,
     #[arg(long, value_enum, default_value = "jacobi")]
     pub coupling: Coupling,
@@ -145,7 +146,7 @@ fn options(args: &Args) -> anyhow::Result<RunOptions> {
         step: args.step,
         params: args.params.clone(),
         parameter_set: args.parameter_set.clone(),
-        record: args.record.clone(),
+        record: args.record.as_deref().map(record_columns),
         coupling: args.coupling,
         progress: true,
         echo_log: args.verbose,
@@ -165,6 +166,28 @@ fn rollback(args: &Args) -> Option<Rollback> {
 }
 
 /// The OpenSim files of `--opensim DIR` are named after `--out`'s stem.
+/// The `--record` values split at their commas, except a comma inside an array element's
+/// brackets (`s.A[1,2]` is one column).
+fn record_columns(values: &[String]) -> Vec<String> {
+    let mut columns = Vec::new();
+    for value in values {
+        let (mut depth, mut start) = (0usize, 0);
+        for (i, c) in value.char_indices() {
+            match c {
+                '[' => depth += 1,
+                ']' => depth = depth.saturating_sub(1),
+                ',' if depth == 0 => {
+                    columns.push(value[start..i].to_owned());
+                    start = i + 1;
+                }
+                _ => {}
+            }
+        }
+        columns.push(value[start..].to_owned());
+    }
+    columns
+}
+
 fn opensim_stem(out: &Path) -> String {
     out.file_stem()
         .and_then(|s| s.to_str())
@@ -245,4 +268,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn record_columns_split_at_commas_outside_brackets() {
+        let given = ["a.x,s.A[1,2],s.y".to_owned(), "b.z".to_owned()];
+        assert_eq!(
+            super::record_columns(&given),
+            ["a.x", "s.A[1,2]", "s.y", "b.z"]
+        );
+    }
 }

@@ -3,8 +3,9 @@
 //! `instance.name[i,j,...]`: indices from 1, the last one fastest (row-major, the order of
 //! FMI 3.0's serialisation and of its get calls).
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Context, Result, anyhow, bail};
 use fmi2::Causality;
+use legsim_import::ModelVariable;
 use legsim_import::{CallError, ScalarType};
 
 use super::buffers::{Buffers, Kind, Slot, element_count, kind_of};
@@ -114,13 +115,26 @@ pub(super) fn build_recording(
     let mut columns = Vec::with_capacity(requested.len());
     for column in &requested {
         let (m, variable) = record_target(members, column)?;
-        let (_, var) = members[m]
-            .variable(variable)
-            .with_context(|| format!("--record {column:?}"))?;
-        let d = members[m].description();
-        let kind = kind_of(var, d).with_context(|| format!("--record {column:?}"))?;
+        let context = || format!("--record {column:?}");
         // The header is always INSTANCE.VARIABLE (the contract's), also for a bare name.
         let name = format!("{}.{variable}", members[m].name);
+        let d = members[m].description();
+        if let Some((var, offset)) = array_element(&members[m], variable).with_context(context)? {
+            let kind = kind_of(var, d).with_context(context)?;
+            let first = buffers[m].slot_of(kind, var.value_reference, element_count(var, d)?);
+            columns.push(name);
+            sources.push(Source::Own(
+                m,
+                Slot {
+                    kind,
+                    index: first.index + offset,
+                },
+            ));
+            units.push(None);
+            continue;
+        }
+        let (_, var) = members[m].variable(variable).with_context(context)?;
+        let kind = kind_of(var, d).with_context(context)?;
         if let Kind::Other(_) = kind {
             let shape = d.shape(var)?;
             let count = element_count(var, d)?;
@@ -179,6 +193,44 @@ fn element_names(name: &str, shape: &[usize], array: bool) -> Vec<(usize, String
             (k, format!("{name}[{}]", index.join(",")))
         })
         .collect()
+}
+
+/// `name[i,j,...]` of an FMI 3.0 array `name` of `member` (when no variable has that whole
+/// name, as an FMI 2.0 `x[1]` may): the array and the element's offset, row-major, indices
+/// from 1. `None` when `name` is no element name; an error for an index out of the shape.
+fn array_element<'m>(member: &'m Member, name: &str) -> Result<Option<(&'m ModelVariable, usize)>> {
+    let d = member.description();
+    if d.variable_index(member.fmu_name(name)).is_some() {
+        return Ok(None);
+    }
+    let Some((base, rest)) = name.strip_suffix(']').and_then(|n| n.split_once('[')) else {
+        return Ok(None);
+    };
+    let Ok((_, var)) = member.variable(base) else {
+        return Ok(None);
+    };
+    let shape = d.shape(var)?;
+    let index: Vec<usize> = rest
+        .split(',')
+        .map(|i| {
+            i.trim()
+                .parse()
+                .map_err(|_| anyhow!("{i:?} is not an index"))
+        })
+        .collect::<Result<_>>()?;
+    let inside = index.len() == shape.len()
+        && index
+            .iter()
+            .zip(&shape)
+            .all(|(&i, &n)| (1..=n).contains(&i));
+    if !inside {
+        bail!("{base} is an array of {shape:?}: indices from 1, one per dimension");
+    }
+    let offset = index
+        .iter()
+        .zip(&shape)
+        .fold(0, |o, (&i, &n)| o * n + (i - 1));
+    Ok(Some((var, offset)))
 }
 
 /// The instance and variable of a `--record` column: `INSTANCE.VARIABLE`, or in a system of
