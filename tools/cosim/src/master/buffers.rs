@@ -53,6 +53,16 @@ pub(super) struct Slot {
     pub(super) index: usize,
 }
 
+impl Slot {
+    /// The slot `k` values after this one (an array's element `k`, row-major).
+    pub(super) fn at(self, k: usize) -> Slot {
+        Slot {
+            index: self.index + k,
+            ..self
+        }
+    }
+}
+
 /// The group of `variable` of `d`: FMI 2.0's types and FMI 3.0's scalar Float64, Int32,
 /// Boolean and String in their own; every other FMI 3.0 type, Enumeration included (an
 /// `Int64` there), and every array in [`Kind::Other`]. A Clock has no value to move.

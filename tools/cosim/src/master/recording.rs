@@ -120,34 +120,24 @@ pub(super) fn build_recording(
         let name = format!("{}.{variable}", members[m].name);
         let d = members[m].description();
         if let Some((var, offset)) = array_element(&members[m], variable).with_context(context)? {
-            let kind = kind_of(var, d).with_context(context)?;
-            let first = buffers[m].slot_of(kind, var.value_reference, element_count(var, d)?);
+            let first = buffers[m].slot_of(
+                kind_of(var, d)?,
+                var.value_reference,
+                element_count(var, d)?,
+            );
             columns.push(name);
-            sources.push(Source::Own(
-                m,
-                Slot {
-                    kind,
-                    index: first.index + offset,
-                },
-            ));
+            sources.push(Source::Own(m, first.at(offset)));
             units.push(None);
             continue;
         }
         let (_, var) = members[m].variable(variable).with_context(context)?;
         let kind = kind_of(var, d).with_context(context)?;
         if let Kind::Other(_) = kind {
-            let shape = d.shape(var)?;
-            let count = element_count(var, d)?;
-            let first = buffers[m].slot_of(kind, var.value_reference, count);
-            for (k, label) in element_names(&name, &shape, !var.dimensions.is_empty()) {
+            let first = buffers[m].slot_of(kind, var.value_reference, element_count(var, d)?);
+            let array = !var.dimensions.is_empty();
+            for (k, label) in element_names(&name, &d.shape(var)?, array) {
                 columns.push(label);
-                sources.push(Source::Own(
-                    m,
-                    Slot {
-                        kind,
-                        index: first.index + k,
-                    },
-                ));
+                sources.push(Source::Own(m, first.at(k)));
                 units.push(None);
             }
             continue;
@@ -209,6 +199,9 @@ fn array_element<'m>(member: &'m Member, name: &str) -> Result<Option<(&'m Model
     let Ok((_, var)) = member.variable(base) else {
         return Ok(None);
     };
+    if var.dimensions.is_empty() {
+        return Ok(None); // a scalar: the whole name is unknown, said as such
+    }
     let shape = d.shape(var)?;
     let index: Vec<usize> = rest
         .split(',')
