@@ -439,3 +439,55 @@ def test_a_connection_between_mismatched_types_is_refused_by_name(legsim, tmp_pa
     assert run.returncode != 0 and run.stdout == ""
     assert f"connection a.{output} -> b.{input_}: the types differ (a.{output} {types})" \
         in run.stderr, run.stderr
+
+
+def two_component_system(tmp_path, components, pairs):
+    """A system of `components` (instance -> (version, model)) and `pairs` of connections
+    ((instance, output), (instance, input))."""
+    import shutil
+
+    system = tmp_path / "pair"
+    (system / "resources").mkdir(parents=True)
+    elements = []
+    for name, (version, model) in components.items():
+        shutil.copy(reference_fmu(version, model), system / "resources" / f"{model}.fmu")
+        elements.append(f'<ssd:Component name="{name}" source="resources/{model}.fmu"/>')
+    connections = "\n".join(
+        f'<ssd:Connection startElement="{a}" startConnector="{o}" endElement="{b}" '
+        f'endConnector="{i}"/>' for (a, o), (b, i) in pairs)
+    ssd = TWO.replace('name="chain"', 'name="pair"').replace(
+        '      <ssd:Component name="a" source="resources/Feedthrough.fmu"/>\n'
+        '      <ssd:Component name="b" source="resources/Feedthrough.fmu"/>',
+        "\n".join(elements)).format(connections=connections)
+    (system / "SystemStructure.ssd").write_text(ssd)
+    return system
+
+
+def test_an_array_output_feeds_an_array_input_element_by_element(legsim, tmp_path):
+    """StateSpace a's output y (3 elements) connected to StateSpace b's input u (3): every row,
+    b.u[i] is a.y[i]; b, driven by a's y instead of its default u = (1, 2, 3), computes a
+    different y. A Float64 array to a scalar Float64 is refused by name with both shapes."""
+    system = two_component_system(
+        tmp_path, {"a": ("fmi3", "StateSpace"), "b": ("fmi3", "StateSpace")},
+        [(("a", "y"), ("b", "u"))])
+    out = tmp_path / "pair.csv"
+    run = subprocess.run([str(legsim), "run", str(system), "--step", "0.5", "--stop-time", "2",
+                          "--record", "a.y,b.u,b.y", "--out", str(out)],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    with open(out, newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 5
+    for row in rows:
+        for i in (1, 2, 3):
+            assert row[f"b.u[{i}]"] == row[f"a.y[{i}]"], row
+    assert rows[-1]["b.y[1]"] != rows[-1]["a.y[1]"]
+
+    scalar = two_component_system(
+        tmp_path / "scalar", {"a": ("fmi3", "StateSpace"), "b": ("fmi3", "Feedthrough")},
+        [(("a", "y"), ("b", "Float64_continuous_input"))])
+    refused = subprocess.run([str(legsim), "run", str(scalar), "--step", "0.5"],
+                             capture_output=True, text=True, timeout=60)
+    assert refused.returncode != 0
+    assert ("connection a.y -> b.Float64_continuous_input: the types differ (a.y is Float64 "
+            "array [3], b.Float64_continuous_input is Float64)") in refused.stderr, refused.stderr
