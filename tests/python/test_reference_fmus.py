@@ -491,3 +491,16 @@ def test_an_array_output_feeds_an_array_input_element_by_element(legsim, tmp_pat
     assert refused.returncode != 0
     assert ("connection a.y -> b.Float64_continuous_input: the types differ (a.y is Float64 "
             "array [3], b.Float64_continuous_input is Float64)") in refused.stderr, refused.stderr
+
+
+def test_info_shows_array_sizes_and_structural_parameters(legsim):
+    import json
+
+    fmu = reference_fmu("fmi3", "StateSpace")
+    run = subprocess.run([str(legsim), "info", str(fmu), "--json"], capture_output=True,
+                         text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    variables = {v["name"]: v for v in json.loads(run.stdout)["variables"]}
+    assert (variables["A"]["type"], variables["y"]["type"]) == ("Float64[3,3]", "Float64[3]")
+    assert (variables["n"]["type"], variables["n"]["causality"]) == ("UInt64",
+                                                                     "structuralParameter")

@@ -260,7 +260,7 @@ impl Instance {
         vrs: &[u32],
         values: &mut [T],
     ) -> Result<(), CallError> {
-        let get = self.string_function(function, get)?;
+        let get = self.optional_function(function, get)?;
         // SAFETY: `vrs` and `values` are valid for their lengths, passed as nvr and nValues;
         // the FMU writes at most nValues values of the C type of `get`.
         let raw = unsafe {
@@ -283,7 +283,7 @@ impl Instance {
         vrs: &[u32],
         values: &[T],
     ) -> Result<(), CallError> {
-        let set = self.string_function(function, set)?;
+        let set = self.optional_function(function, set)?;
         // SAFETY: `vrs` and `values` are valid for their lengths, passed as nvr and nValues.
         let raw = unsafe {
             set(
@@ -300,7 +300,7 @@ impl Instance {
     /// `fmi3GetBinary` into `values`: each value's bytes copied before any other call.
     fn get_binary(&mut self, vrs: &[u32], values: &mut [Vec<u8>]) -> Result<(), CallError> {
         const F: &str = "fmi3GetBinary";
-        let get = self.string_function(F, self.library.others.get_binary)?;
+        let get = self.optional_function(F, self.library.others.get_binary)?;
         let mut sizes = vec![0usize; values.len()];
         let mut pointers = vec![std::ptr::null::<u8>(); values.len()];
         // SAFETY: `vrs` is valid for nvr, `sizes` and `pointers` for nValues elements each.
@@ -334,7 +334,7 @@ impl Instance {
     /// `fmi3SetBinary` of `values`' bytes.
     fn set_binary(&mut self, vrs: &[u32], values: &[Vec<u8>]) -> Result<(), CallError> {
         const F: &str = "fmi3SetBinary";
-        let set = self.string_function(F, self.library.others.set_binary)?;
+        let set = self.optional_function(F, self.library.others.set_binary)?;
         let sizes: Vec<usize> = values.iter().map(Vec::len).collect();
         let pointers: Vec<*const u8> = values.iter().map(|v| v.as_ptr()).collect();
         // SAFETY: `vrs` is valid for nvr; `sizes` and `pointers` for nValues elements, each
@@ -399,8 +399,9 @@ impl Instance {
         Ok(())
     }
 
-    /// The String function `f`, or the error for an FMU that does not export it.
-    fn string_function<T>(&self, function: &'static str, f: Option<T>) -> Result<T, CallError> {
+    /// The optional function `f` (String, and the types beyond Float64, Int32 and Boolean),
+    /// or the error for an FMU that does not export it.
+    fn optional_function<T>(&self, function: &'static str, f: Option<T>) -> Result<T, CallError> {
         self.ensure_alive(function)?;
         f.ok_or_else(|| self.error(function, -1, Some("not exported by this FMU".into())))
     }
@@ -506,7 +507,7 @@ impl Component for Instance {
     /// importer's `get_string`); a null pointer from the FMU is an error.
     fn get_string(&mut self, vrs: &[u32], values: &mut [String]) -> Result<(), CallError> {
         const F: &str = "fmi3GetString";
-        let get = self.string_function(F, self.library.get_string)?;
+        let get = self.optional_function(F, self.library.get_string)?;
         self.check_lengths(F, vrs.len(), values.len())?;
         let mut pointers = std::mem::take(&mut self.string_pointers);
         pointers.clear();
@@ -521,7 +522,7 @@ impl Component for Instance {
     /// NUL byte is refused before the call.
     fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Result<(), CallError> {
         const F: &str = "fmi3SetString";
-        let set = self.string_function(F, self.library.set_string)?;
+        let set = self.optional_function(F, self.library.set_string)?;
         if let Some(i) = values.iter().position(|v| v.contains('\0')) {
             let note = format!("not called: the text for vr {} contains a NUL byte", vrs[i]);
             return Err(self.error(F, -1, Some(note)));

@@ -3,7 +3,8 @@
 //! For an FMU (any FMI 2.0 or FMI 3.0 FMU, not only this project's): the model's metadata (version,
 //! author, copyright, license, generation tool and date, GUID), the interface types it
 //! implements with their capability flags, the platforms it carries binaries for, the default
-//! experiment, and every variable with causality, variability, type, start, unit and range.
+//! experiment, and every variable with causality, variability, type (an FMI 3.0 array with its
+//! sizes, `Float64[3,3]`), start, unit and range.
 //! For an SSP: the system, its components (with a summary of each FMU the package holds),
 //! connections, and the parameter sets bound on each element. `--json` prints the same as one
 //! JSON document for scripts.
@@ -247,11 +248,7 @@ pub fn parse_model_description(xml: &str) -> Result<FmuInfo> {
 
 /// The report of a description (the archive's parts are the caller's).
 fn fmu_info(md: ModelDescription) -> FmuInfo {
-    let variables = md
-        .variables
-        .iter()
-        .map(|v| variable_info(v, &md.fmi_version))
-        .collect();
+    let variables = md.variables.iter().map(|v| variable_info(v, &md)).collect();
     let d = md.declared;
     FmuInfo {
         fmi_version: md.fmi_version,
@@ -277,20 +274,37 @@ fn fmu_info(md: ModelDescription) -> FmuInfo {
     }
 }
 
-fn variable_info(v: &ModelVariable, fmi_version: &str) -> VariableInfo {
+fn variable_info(v: &ModelVariable, md: &ModelDescription) -> VariableInfo {
     VariableInfo {
         name: v.name.clone(),
         value_reference: v.value_reference.to_string(),
-        causality: v.causality_name().to_string(),
+        causality: match v.structural {
+            true => "structuralParameter".to_owned(),
+            false => v.causality_name().to_string(),
+        },
         variability: v.variability_name().to_string(),
         initial: v.initial.clone(),
-        var_type: v.scalar_type.element_name(fmi_version).to_string(),
+        var_type: type_text(v, md),
         start: v.start.clone(),
         unit: v.unit.clone(),
         min: v.min.clone(),
         max: v.max.clone(),
         description: v.description.clone(),
     }
+}
+
+/// The variable's type as FMI names it, an array's sizes after it (`Float64[3,3]`; a size a
+/// structural parameter sets as that parameter's start, `?` where it has none).
+fn type_text(v: &ModelVariable, md: &ModelDescription) -> String {
+    let name = v.scalar_type.element_name(&md.fmi_version);
+    if v.dimensions.is_empty() {
+        return name.to_owned();
+    }
+    let sizes = match md.shape(v) {
+        Ok(shape) => shape.iter().map(usize::to_string).collect::<Vec<_>>(),
+        Err(_) => vec!["?".to_owned(); v.dimensions.len()],
+    };
+    format!("{name}[{}]", sizes.join(","))
 }
 
 fn flag_list(attrs: &[(String, String)]) -> String {
