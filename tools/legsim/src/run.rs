@@ -27,7 +27,7 @@ pub struct Args {
     #[arg(long, value_name = "NAME")]
     pub parameter_set: Option<String>,
     /// Columns to record, INSTANCE.VARIABLE separated by commas (default: every output); an
-    /// FMI 3.0 array NAME records every element, NAME[i,j] one (indices from 1).
+    /// FMI 3.0 array `NAME` records every element, `NAME[i,j]` one (indices from 1).
     #[arg(long, value_name = "A.B,C.D")]
     pub record: Option<Vec<String>>,
     #[arg(long, value_enum, default_value = "jacobi")]
