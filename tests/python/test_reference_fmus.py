@@ -25,7 +25,11 @@ sizes are structural parameters) has a column per element, `StateSpace.y[i]`, wh
 fmpy's array element by element; a structural parameter given with `--param` is refused by
 name. Clocks (FMI 3.0 clocks, Scheduled Execution only) is refused by name, exit non-zero.
 
-Each runs the same inside an SSP system (an unpacked directory and an .ssp archive) as alone.
+Each runs the same inside an SSP system (an unpacked directory and an .ssp archive) as alone,
+and beside a second FMU in one system. In an SSP, two Feedthroughs with every type's output
+connected to its input pass the values given to the first through the second, and two
+StateSpaces pass an array element by element; a connection between mismatched types (or an
+array and a scalar) is refused by name. `legsim info` shows an array's sizes.
 """
 
 import csv
