@@ -300,3 +300,66 @@ pub(super) fn apply_assignments(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn description() -> ModelDescription {
+        ModelDescription::parse_fmi3(
+            r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t">
+  <CoSimulation modelIdentifier="M"/>
+  <ModelVariables>
+    <UInt64 name="n" valueReference="1" causality="structuralParameter" variability="fixed" start="2"/>
+    <Int8 name="i" valueReference="2" causality="parameter" variability="fixed" start="0"/>
+    <Float32 name="a" valueReference="3" causality="parameter" variability="fixed" start="0 0">
+      <Dimension valueReference="1"/>
+    </Float32>
+    <Binary name="b" valueReference="4" causality="parameter" variability="fixed"/>
+  </ModelVariables>
+</fmiModelDescription>"#,
+        )
+        .unwrap()
+    }
+
+    fn given(value: ParameterValue, raw: Option<&str>) -> Assignment {
+        Assignment {
+            instance: "m".into(),
+            variable: "v".into(),
+            value,
+            origin: "test".into(),
+            raw: raw.map(str::to_owned),
+        }
+    }
+
+    #[test]
+    fn other_types_take_ssv_values_and_arrays_a_value_per_element() {
+        let d = description();
+        let (i, a, b) = (&d.variables[1], &d.variables[2], &d.variables[3]);
+        let whole = given(ParameterValue::Real(-3.0), None);
+        assert_eq!(other_values(&whole, i, &d).unwrap(), Values::Int8(vec![-3]));
+        let half = given(ParameterValue::Real(0.5), None);
+        assert!(
+            other_values(&half, i, &d)
+                .unwrap_err()
+                .to_string()
+                .contains("Int8")
+        );
+        let pair = given(ParameterValue::String("0.5 -1".into()), Some("0.5 -1"));
+        assert_eq!(
+            other_values(&pair, a, &d).unwrap(),
+            Values::Float32(vec![0.5, -1.0])
+        );
+        let one = given(ParameterValue::Real(0.5), Some("0.5"));
+        let why = other_values(&one, a, &d).unwrap_err().to_string();
+        assert!(
+            why.contains("1 values given for an array of 2 ([2])"),
+            "{why}"
+        );
+        let hex = given(ParameterValue::String("BEEF".into()), None);
+        assert_eq!(
+            other_values(&hex, b, &d).unwrap(),
+            Values::Binary(vec![vec![0xbe, 0xef]])
+        );
+    }
+}
