@@ -291,6 +291,25 @@ def test_clocks_are_refused_by_name(legsim, tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_a_step_longer_than_the_run_is_refused_before_anything_runs(legsim, tmp_path, version):
+    """Dahlquist's DefaultExperiment is 10 s in steps of 0.1 s. A --step of 100 s, or a
+    --stop-time of 0.05 s with the FMU's own step, would take no step: refused by name (where
+    the step came from), exit 1, no CSV (it used to write the row at t = 0 and exit 0)."""
+    fmu = reference_fmu(version, "Dahlquist")
+    for args, names in [
+        (["--step", "100"], "--step 100 is longer than the run"),
+        (["--stop-time", "0.05"],
+         "--step (from the SSD's or the FMUs' DefaultExperiment) 0.1 is longer than the run"),
+    ]:
+        out = tmp_path / "dahlquist.csv"
+        run = subprocess.run([str(legsim), "run", str(fmu), "--out", str(out), *args],
+                             capture_output=True, text=True, timeout=60)
+        assert run.returncode == 1, (args, run.stderr)
+        assert names in run.stderr, run.stderr
+        assert not out.exists()
+
+
 SSD = """<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
     version="1.0" name="reference">

@@ -144,7 +144,8 @@ pub fn check_options(options: &RunOptions) -> Result<()> {
     Ok(())
 }
 
-/// The bounds of `experiment`; `stop_name` and `step_name` say where the values came from.
+/// The bounds of `experiment`, a step no longer than the run among them (one would record the
+/// start alone); `stop_name` and `step_name` say where the values came from.
 pub fn check_experiment(
     start: f64,
     stop: f64,
@@ -173,6 +174,16 @@ pub fn check_experiment(
             "{step_name} {} is below {MIN_STEP:e} s, the finest step whose time stamps the CSV \
              tells apart",
             num(step)
+        );
+    }
+    if step_count(start, stop, step) == 0 {
+        bail!(
+            "{step_name} {} is longer than the run ({stop_name} {} after the start time {}: \
+             {} s): not one step would be taken; use a step of at most the run's length",
+            num(step),
+            num(stop),
+            num(start),
+            num(stop - start)
         );
     }
     let steps = (stop - start) / step;
@@ -214,7 +225,22 @@ pub(super) fn step_count(start: f64, stop: f64, step: f64) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::default_step;
+    use super::{check_experiment, default_step};
+
+    #[test]
+    fn a_step_longer_than_the_run_is_refused_naming_where_it_came_from() {
+        let from_fmu = "--step (from the SSD's or the FMUs' DefaultExperiment)";
+        let e = check_experiment(0.0, 10.0, 100.0, "--stop-time", from_fmu).unwrap_err();
+        let text = format!("{e}");
+        assert!(
+            text.contains(from_fmu) && text.contains("longer than the run"),
+            "{text}"
+        );
+        // One step exactly, or within the step count's tolerance, runs.
+        assert!(check_experiment(0.0, 1.0, 1.0, "--stop-time", "--step").is_ok());
+        assert!(check_experiment(0.0, 0.3, 0.1 + 0.2, "--stop-time", "--step").is_ok());
+        assert!(check_experiment(1.0, 1.5, 0.6, "--stop-time", "--step").is_err());
+    }
 
     #[test]
     fn the_default_step_is_fmpys() {
