@@ -9,7 +9,7 @@
 //! is within `2^-53 * 1e11 < 1.2e-5` of the exact one. std rounds the exact value (half to
 //! even); the two agree unless the fraction is within that distance of one half. Where it is
 //! within `1e-4` of it (about two values in 10^4), or the power of ten is not exact (`|10 - E|
-//! > 22`), or `v` is zero, subnormal or not finite, std writes the number.
+//! > 22`), or `v` is subnormal or not finite, std writes the number.
 
 use std::fmt::Write as _;
 
@@ -24,6 +24,15 @@ const EXACT_POWERS: [f64; 23] = [
 
 /// Appends `v` to `out` exactly as `write!(out, "{v:.10e}")`.
 pub fn push(out: &mut String, v: f64) {
+    // Most of a ground-reaction file: the forces of the points off the belt.
+    if v == 0.0 {
+        out.push_str(if v.is_sign_negative() {
+            "-0.0000000000e0"
+        } else {
+            "0.0000000000e0"
+        });
+        return;
+    }
     let Some((digits, exponent)) = v.is_normal().then(|| rounded(v.abs())).flatten() else {
         let _ = write!(out, "{v:.10e}");
         return;
