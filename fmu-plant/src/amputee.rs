@@ -33,16 +33,22 @@ use crate::system::{AnkleTorques, EnergyLedger, Physics, Snapshot, book_ankle_en
 /// `settings.walk.substep`): a run at another substep is not the walk its gains were scored on.
 pub const GAINS_SUBSTEP: f64 = 2.5e-4;
 
-/// The stride (s) of each paper set worn by the subject adapted to it: `legsim demo`'s
-/// synchronised stride of `<set>_adapted` (its warm-up: 6 strides at 1.58 s, the mean of the
-/// strides after the first 2; `summary.json`, `walks.<set>_adapted.stride_period_s`), measured
-/// on the committed gains and kept here so that treadmill.ssp runs that walk in every master
-/// (tests/python/test_master_crosscheck.py checks them against the demo's).
-pub const ADAPTED_STRIDES: [(&str, f64); 4] = [
+/// The stride (s) of each paper set, and of each of the demo's variants beyond the paper, worn
+/// by the subject adapted to it (the keys of `neuromuscular_subject::gains::ADAPTED_JSON`):
+/// `legsim demo`'s synchronised stride of `<key>_adapted` (its warm-up: 6 strides at 1.58 s,
+/// the mean of the strides after the first 2; `summary.json`, `walks.<key>_adapted.
+/// stride_period_s`), measured on the committed gains and kept here so that treadmill.ssp runs
+/// that walk in every master and the demo need not walk the warm-up again
+/// (tests/python/test_master_crosscheck.py walks the sets' with `legsim run`, the demo's
+/// `the_strides_on_record_are_the_warm_ups_of_the_variants` the variants').
+pub const ADAPTED_STRIDES: [(&str, f64); 7] = [
     ("A", 1.7256666666666665),
     ("B", 1.5946666666666667),
     ("C", 1.5983333333333334),
     ("D", 1.5502500000000001),
+    ("A_eq_blend", 1.6403333333333332),
+    ("B_eq_blend", 1.6083333333333332),
+    ("B_phase_mode", 1.54),
 ];
 
 /// [`ADAPTED_STRIDES`] of `set`.

@@ -10,6 +10,7 @@
 """
 
 import csv
+import json
 import pathlib
 import subprocess
 import zipfile
@@ -17,6 +18,7 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from conftest import ROOT
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
@@ -506,3 +508,25 @@ def test_each_tuned_set_walks_at_its_adapted_subjects_synchronised_stride(legsim
     controller = set_file_value(treadmill_ssp, f"resources/{name}.ssv", "stride_period")
     subject = set_file_value(treadmill_ssp, f"resources/subject/{name}.ssv", "stride_period")
     assert controller == subject == measured, (controller, subject, measured)
+
+
+def test_the_demos_warm_ups_give_back_every_stride_on_record(legsim, tmp_path):
+    """Every adapted run of the demo (the four sets and the three variants) reads its stride on
+    record (prosthesis_plant::amputee::ADAPTED_STRIDES) instead of walking its warm-up. With a
+    --param that changes nothing (the protocol's own belt speed) the demo walks every warm-up
+    again: each gives the stride on record back to the bit."""
+    walks = {}
+    for name, extra in [("on_record", []), ("walked", ["--param", "plant.belt_speed=0.7"])]:
+        out = tmp_path / name
+        run = subprocess.run([str(legsim), "demo", "--no-build", "--strides", "3",
+                              "--out", str(out), *extra],
+                             cwd=ROOT, capture_output=True, text=True, timeout=600)
+        assert run.returncode == 0, run.stderr[-3000:]
+        walks[name] = json.loads((out / "summary.json").read_text())["walks"]
+    adapted = sorted(k for k in walks["on_record"] if k.endswith("_adapted"))
+    assert len(adapted) == 7, adapted
+    for run in adapted:
+        recorded, walked = walks["on_record"][run], walks["walked"][run]
+        assert recorded["stride_from"] == "adapted-record", (run, recorded)
+        assert walked["stride_from"] == "warm-up", (run, walked)
+        assert walked["warm_up_stride_s"] == recorded["warm_up_stride_s"], (run, walked, recorded)

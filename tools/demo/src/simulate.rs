@@ -125,9 +125,10 @@ pub enum StrideSource {
     WarmUp,
     /// The stride the same warm-up measured when the adapted gains were committed
     /// (`prosthesis_plant::amputee::ADAPTED_STRIDES`, which treadmill.ssp's sets carry):
-    /// read with the gains for a set's adapted run on the demo's own package without
-    /// `--param`, where the warm-up would give it back to the bit
-    /// (tests/python/test_master_crosscheck.py walks it with `legsim run`).
+    /// read with the gains for an adapted run (a set's or a variant's) on the demo's own
+    /// package without `--param`, where the warm-up would give it back to the bit
+    /// (tests/python/test_master_crosscheck.py walks the sets' with `legsim run` and the
+    /// demo's warm-ups of every adapted run).
     AdaptedRecord,
 }
 
@@ -271,12 +272,11 @@ fn recorded_stride(run: &Run, options: &DemoOptions) -> Option<f64> {
         crate::Results::Simulate { packed: true, .. }
     );
     let on_record = run.exposure == Exposure::Adapted
-        && run.variant.is_none()
         && options.params.is_empty()
         && options.controller.is_none()
         && own_package;
     on_record
-        .then(|| prosthesis_plant::amputee::adapted_stride(&run.set))
+        .then(|| prosthesis_plant::amputee::adapted_stride(run.variant.unwrap_or(&run.set)))
         .flatten()
 }
 
@@ -405,7 +405,7 @@ mod tests {
     }
 
     #[test]
-    fn only_a_sets_adapted_run_on_the_demos_own_package_reads_its_stride() {
+    fn only_an_adapted_run_on_the_demos_own_package_reads_its_stride() {
         let mut options = DemoOptions::paper("out".into());
         options.paper_only = true;
         let all = runs(&options).unwrap();
@@ -430,14 +430,19 @@ mod tests {
             packed: false,
         };
         assert_eq!(stride(&given, "B_adapted"), None);
-        // A variant's adapted subject has no stride on record.
+        // A variant's adapted subject reads its own (not its set's).
         options.paper_only = false;
-        let variant = runs(&options)
+        for variant in runs(&options)
             .unwrap()
             .into_iter()
-            .find(|r| r.exposure == Exposure::Adapted && r.variant.is_some())
-            .unwrap();
-        assert_eq!(recorded_stride(&variant, &options), None);
+            .filter(|r| r.exposure == Exposure::Adapted && r.variant.is_some())
+        {
+            let own = prosthesis_plant::amputee::adapted_stride(variant.variant.unwrap());
+            assert!(
+                own.is_some() && own != prosthesis_plant::amputee::adapted_stride(&variant.set)
+            );
+            assert_eq!(recorded_stride(&variant, &options), own, "{}", variant.name);
+        }
     }
 
     #[test]

@@ -15,10 +15,11 @@
 //!   `gait_phase` wraps) is then the run's `stride_period`, for the controller and the plant's
 //!   first estimate (`legsim_subject::walk::synchronised_stride`, the rule the adapted gains
 //!   were searched under). A warm-up the subject fell in, or without such a stride, keeps
-//!   [`OWN_STRIDE`]. A set's adapted subject on the demo's own package and protocol (no
-//!   `--param`) reads the stride that warm-up gave when its gains were committed
-//!   (`prosthesis_plant::amputee::ADAPTED_STRIDES`, which `legsim run` walks back to the bit in
-//!   tests/python/test_master_crosscheck.py), as it reads its gains.
+//!   [`OWN_STRIDE`]. An adapted subject (a set's or a variant's) on the demo's own package and
+//!   protocol (no `--param`) reads the stride that warm-up gave when its gains were committed
+//!   (`prosthesis_plant::amputee::ADAPTED_STRIDES`, which tests/python/test_master_crosscheck.py
+//!   walks back to the bit: the sets' with `legsim run`, every one with the demo's warm-ups),
+//!   as it reads its gains.
 //! - **Numerics**: the body's substep is [`SUBSTEP`], the one every committed gains file was
 //!   found with (their provenance), so that a run is the walk the gains were scored on.
 //!
@@ -120,7 +121,7 @@ pub const SYNCHRONISATION: &str = "neuromuscular subject: a warm-up walk of 6 st
     controller's and the plant's stride_period at 1.58 s (the subject's stride with the ideal \
     ankle); the mean of its complete strides after the first 2 (prosthetic heel strike to heel \
     strike) is the run's stride_period, 1.58 s kept when the subject fell in the warm-up or it has \
-    none; a set's adapted run on the demo's own package without --param reads the stride that \
+    none; an adapted run (a set's or a variant's) on the demo's own package without --param reads the stride that \
     warm-up gave when its gains were committed (walks.*.stride_from = adapted-record); the \
     prescribed subjects keep the paper's 1.3 s";
 
