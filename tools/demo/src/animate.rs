@@ -13,8 +13,8 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
+use legsim_figure::png::Area;
 use legsim_gait::{Columns as _, Table};
-use legsim_sweep::png::Area;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -22,11 +22,11 @@ use prosthesis_plant::Plant;
 use prosthesis_plant::dynamics::ChainGeometry;
 use prosthesis_plant::pose::{BodyPose, Configuration, Pose, Posture};
 
-use super::plot::{colour, font_path, register_font_file};
+use super::plot::colour;
 use super::results_path;
 
 /// The family plot.rs registers the demo's font under.
-const FONT: &str = "sans-serif";
+const FONT: &str = legsim_figure::font::FAMILY;
 /// The plant outputs a pose needs, then the torque and the phase.
 const POSE_COLUMNS: [&str; 6] = [
     "plant.hip_x",
@@ -149,7 +149,7 @@ pub fn draw_stride_figures(
     belt_speed: f64,
 ) -> Result<Vec<PathBuf>> {
     use rayon::prelude::*;
-    register_font_file(&font_path())?;
+    legsim_figure::font::register()?;
     let view = view_of(strides, belt_speed);
     // Each animation encoded on its own thread (their LZW compression is most of the time).
     let mut written = strides
@@ -818,7 +818,7 @@ fn write_phase_grid(path: &Path, strides: &[Stride], view: &View) -> Result<()> 
         GRID_LABELS + columns * CELL.0,
         GRID_HEADER + GRID_PHASES.len() as u32 * CELL.1 + GRID_FOOTER,
     );
-    legsim_sweep::png::write_atomic(path, size, |root| draw_phase_grid(root, strides, view))
+    legsim_figure::png::write_atomic(path, size, |root| draw_phase_grid(root, strides, view))
 }
 
 fn draw_phase_grid(root: &Area, strides: &[Stride], view: &View) -> Result<()> {
@@ -947,17 +947,6 @@ mod tests {
         csv.flush().unwrap();
     }
 
-    fn have_font() -> bool {
-        let found = font_path().exists();
-        if !found {
-            eprintln!(
-                "skipping: no font at {} (install fonts-dejavu-core)",
-                font_path().display()
-            );
-        }
-        found
-    }
-
     #[test]
     fn the_channel_tables_give_every_colour_its_palette_index() {
         let levels = ChannelLevels::new();
@@ -986,9 +975,6 @@ mod tests {
 
     #[test]
     fn draws_a_gif_per_set_and_the_phase_grid() {
-        if !have_font() {
-            return;
-        }
         let dir = tempfile::tempdir().unwrap();
         let sets = vec!["A".to_owned(), "B".to_owned()];
         for set in &sets {
@@ -1034,11 +1020,9 @@ mod tests {
             assert!(body.trunk_top[1] > body.hip[1] + 0.4);
             assert!(body.legs[1].ankle[1] < body.legs[1].knee[1]);
         }
-        if have_font() {
-            let table = Table::read_csv(&path).unwrap();
-            write_stride_figures(dir.path(), &[("A", &table)], &params).unwrap();
-            assert!(dir.path().join("stride_A.gif").exists());
-        }
+        let table = Table::read_csv(&path).unwrap();
+        write_stride_figures(dir.path(), &[("A", &table)], &params).unwrap();
+        assert!(dir.path().join("stride_A.gif").exists());
     }
 
     #[test]

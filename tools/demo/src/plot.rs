@@ -5,20 +5,16 @@
 //! and, dotted, the controller's own section ends and `stance_end` (the paper's phases, not
 //! the simulated gait's events).
 
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::Path;
 
-use anyhow::{Context, Result, anyhow};
-use legsim_sweep::png::Area;
+use anyhow::{Result, anyhow};
+use legsim_figure::png::Area;
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
 
 use legsim_gait::normative::{AnkleQuantity, NormativeCurve, SpeedGroup, schwartz2008};
 use legsim_gait::{Curve, GaitCycle, POINTS};
 
-/// Where Debian's fonts-dejavu-core puts its sans face; `LEGSIM_FONT` overrides it.
-pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-const FONT_FAMILY: &str = "sans-serif";
+const FONT_FAMILY: &str = legsim_figure::font::FAMILY;
 const SIZE: (u32, u32) = (1800, 600);
 /// The controller's section ends (13 %, 40 %) and `stance_end` (63 %), in % of its phase.
 const MARKERS: [f64; 3] = [13.0, 40.0, 63.0];
@@ -118,39 +114,6 @@ fn normative_band(panel: &Panel, n: &Normative) -> Result<Band> {
     })
 }
 
-/// The font the figures use: `LEGSIM_FONT` if set, else [`DEFAULT_FONT`].
-pub fn font_path() -> PathBuf {
-    std::env::var_os("LEGSIM_FONT").map_or_else(|| PathBuf::from(DEFAULT_FONT), PathBuf::from)
-}
-
-/// plotters' ab_glyph backend draws no text until a TTF is registered; load it once per process.
-pub fn register_font_file(path: &Path) -> Result<()> {
-    static REGISTERED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
-    REGISTERED
-        .get_or_init(|| {
-            let bytes = read_font(path).map_err(|e| e.to_string())?;
-            register_font(
-                FONT_FAMILY,
-                FontStyle::Normal,
-                Box::leak(bytes.into_boxed_slice()),
-            )
-            .map_err(|_| format!("{} is not a usable TrueType font", path.display()))
-        })
-        .clone()
-        .map_err(|e| anyhow!(e))
-}
-
-/// The font file's bytes, or an error that says how to get one.
-pub fn read_font(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).with_context(|| {
-        format!(
-            "cannot read the plot font {}; install Debian's fonts-dejavu-core \
-             or set LEGSIM_FONT to a TrueType font file",
-            path.display()
-        )
-    })
-}
-
 /// The colour of the `index`-th set, the same in every figure.
 pub fn colour(index: usize) -> RGBColor {
     const PALETTE: [RGBColor; 6] = [
@@ -173,7 +136,7 @@ pub fn gait_cycle_png(
     series: &[Series],
     normative: Option<Normative>,
 ) -> Result<()> {
-    register_font_file(&font_path())?;
+    legsim_figure::font::register()?;
     let bands = match normative {
         Some(n) => Some(
             PANELS
@@ -184,7 +147,7 @@ pub fn gait_cycle_png(
         None => None,
     };
     let title = title(exposure, series.is_empty());
-    legsim_sweep::png::write_atomic(path, SIZE, |root| {
+    legsim_figure::png::write_atomic(path, SIZE, |root| {
         draw(root, &title, series, bands.as_deref())
     })
 }
@@ -362,13 +325,6 @@ mod tests {
 
     #[test]
     fn writes_a_png() {
-        if !font_path().exists() {
-            eprintln!(
-                "skipping: no font at {} (install fonts-dejavu-core)",
-                font_path().display()
-            );
-            return;
-        }
         let a = analyse(&synthetic_table(5, 0.0), 15).unwrap();
         let b = analyse(&synthetic_table(5, 5.0), 15).unwrap();
         let dir = tempfile::tempdir().unwrap();
@@ -397,11 +353,5 @@ mod tests {
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(&bytes[1..4], b"PNG");
         assert!(bytes.len() > 10_000);
-    }
-
-    #[test]
-    fn a_missing_font_is_a_clear_error() {
-        let err = read_font(Path::new("/nonexistent/font.ttf")).unwrap_err();
-        assert!(format!("{err:#}").contains("fonts-dejavu-core"), "{err:#}");
     }
 }

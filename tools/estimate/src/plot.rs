@@ -4,18 +4,8 @@ use plotters::prelude::*;
 
 use crate::Estimate;
 
-/// DejaVu Sans (Bitstream Vera licence, see `assets/DejaVuSans-LICENSE.txt`): plotters' ab_glyph
-/// backend has no system fonts, so the text needs an embedded one.
-static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-const FONT_NAME: &str = "legsim-sans";
-
-fn register_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        // A font that fails to parse only loses the labels; the curves are still drawn.
-        let _ = plotters::style::register_font(FONT_NAME, FontStyle::Normal, FONT);
-    });
-}
+/// The figures' font (`legsim_figure::font`).
+const FONT_NAME: &str = legsim_figure::font::FAMILY;
 
 /// Width and height of the figure, pixels.
 pub const SIZE: (u32, u32) = (900, 1000);
@@ -23,7 +13,7 @@ pub const SIZE: (u32, u32) = (900, 1000);
 /// Draws the three-panel figure on `root` (a [`SIZE`] bitmap; the caller writes the file,
 /// so that it can replace it atomically).
 pub fn draw(est: &Estimate, root: &Area, title: &str) -> Result<(), String> {
-    register_font();
+    legsim_figure::font::register().map_err(|e| format!("{e:#}"))?;
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let root = root
         .titled(title, (FONT_NAME, 22))

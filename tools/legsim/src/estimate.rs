@@ -294,7 +294,7 @@ fn write_outputs(
                 .map_or("custom sections".into(), |s| format!("set {s}")),
             e.fit.rmse
         );
-        legsim_sweep::png::write_atomic(&png, est::plot::SIZE, |root| {
+        legsim_figure::png::write_atomic(&png, est::plot::SIZE, |root| {
             est::plot::draw(e, root, &title).map_err(anyhow::Error::msg)
         })?;
     }

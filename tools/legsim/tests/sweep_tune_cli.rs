@@ -13,18 +13,13 @@ const LEGSIM: &str = env!("CARGO_BIN_EXE_legsim");
 /// Three complete strides of 1.3 s.
 const STOP: &str = "4";
 
+/// legsim with the figures' embedded font (no `LEGSIM_FONT` from the caller's environment).
 fn legsim(args: &[&str]) -> Output {
     Command::new(LEGSIM)
         .args(args)
-        .env("LEGSIM_FONT", font())
+        .env_remove("LEGSIM_FONT")
         .output()
         .unwrap()
-}
-
-/// The font the figures need (Debian's fonts-dejavu-core, which tests/run installs).
-fn font() -> String {
-    std::env::var("LEGSIM_FONT")
-        .unwrap_or_else(|_| "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".to_string())
 }
 
 fn ok(output: &Output) -> String {

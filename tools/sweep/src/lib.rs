@@ -21,7 +21,6 @@ pub mod grid;
 pub mod metrics;
 pub mod parquet;
 pub mod plot;
-pub mod png;
 pub mod resume;
 pub mod runs;
 pub mod shard;

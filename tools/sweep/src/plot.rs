@@ -1,49 +1,23 @@
 //! A figure of a sweep's `runs.csv`: a heat map of one metric over two swept parameters (the
 //! first on x, the second on y; failed runs grey, with a colour bar), or the metric against
-//! the parameter for a one-parameter sweep (parameters held at one value do not count). PNG, plotters; text in DejaVu Sans like the
-//! demo's figure (Debian's fonts-dejavu-core, or the TrueType file `LEGSIM_FONT` names).
+//! the parameter for a one-parameter sweep (parameters held at one value do not count). PNG,
+//! plotters; text in the figures' font (`legsim_figure::font`: the embedded DejaVu Sans, or the
+//! TrueType file `LEGSIM_FONT` names).
 //! The title names the metric with its unit; without a chosen metric the figure draws
 //! [`Metric::DEFAULT_PLOT`] (peak push-off power, W), a gait metric one tunes for.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
+use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
 use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
 
 use crate::metrics::Metric;
-use crate::png::Area;
 use crate::runs::{OK, RUN, STATUS};
+use legsim_figure::png::Area;
 
-/// Where Debian's fonts-dejavu-core puts its sans face; `LEGSIM_FONT` overrides it.
-pub const DEFAULT_FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-const FONT: &str = "sans-serif";
+const FONT: &str = legsim_figure::font::FAMILY;
 const SIZE: (u32, u32) = (1000, 800);
-
-fn font_path() -> PathBuf {
-    std::env::var_os("LEGSIM_FONT").map_or_else(|| PathBuf::from(DEFAULT_FONT), PathBuf::from)
-}
-
-/// plotters' ab_glyph backend draws no text until a TTF is registered; once per process.
-fn register_font_file(path: &Path) -> Result<()> {
-    static REGISTERED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
-    REGISTERED
-        .get_or_init(|| {
-            let bytes = std::fs::read(path).map_err(|e| {
-                format!(
-                    "cannot read the plot font {}: {e}; install Debian's fonts-dejavu-core \
-                     or set LEGSIM_FONT to a TrueType font file",
-                    path.display()
-                )
-            })?;
-            register_font(FONT, FontStyle::Normal, Box::leak(bytes.into_boxed_slice()))
-                .map_err(|_| format!("{} is not a usable TrueType font", path.display()))
-        })
-        .clone()
-        .map_err(|e| anyhow!(e))
-}
 
 /// The swept parameters, the chosen metric and its values of a `runs.csv`.
 #[derive(Debug, Clone, PartialEq)]
@@ -163,8 +137,8 @@ pub fn plot(table: &SweepTable, out: &Path) -> Result<()> {
             table.params.join(", ")
         );
     }
-    register_font_file(&font_path())?;
-    crate::png::write_atomic(out, SIZE, |root| {
+    legsim_figure::font::register()?;
+    legsim_figure::png::write_atomic(out, SIZE, |root| {
         let drawn = match table.params.len() {
             1 => line(table, root),
             _ => heat_map(table, root),
@@ -333,6 +307,7 @@ fn line(table: &SweepTable, root: &Area<'_>) -> Drawn {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::path::PathBuf;
 
     #[test]
     fn edges_surround_the_levels() {

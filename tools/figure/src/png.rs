@@ -2,8 +2,7 @@
 //! truncated"): drawn into memory, encoded, then written through
 //! [`legsim_cosim::output::write_atomic`] (`NAME.XXXXXX.partial` in the target's directory,
 //! renamed on success). plotters' own file backend creates the file and writes it in place, so
-//! a failed or interrupted write left a truncated PNG in place of an existing one. Shared by
-//! the sweep's figures, the demo's `gait_cycle.png` and the estimator's figure.
+//! a failed or interrupted write left a truncated PNG in place of an existing one.
 
 use std::path::Path;
 
