@@ -9,9 +9,9 @@
 //! the geometry of the demo's plant (the subject's mass and height, any user
 //! `--param plant.NAME=VALUE`), so the figure shows the points the contact law saw.
 //!
-//! By job: [`stride`] cuts the stride out of the results, [`draw`] draws a frame, [`encode`]
-//! makes the GIF, [`grid`] the phase grid; this file chooses the frames' common view and writes
-//! the figures.
+//! By job: `stride.rs` cuts the stride out of the results, `draw.rs` draws a frame, `encode.rs`
+//! makes the GIF, `grid.rs` the phase grid; this file chooses the frames' common view and
+//! writes the figures.
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
