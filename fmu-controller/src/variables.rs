@@ -43,12 +43,20 @@ pub mod vr {
     pub const THIGH_AMPLITUDE: u32 = 51;
     pub const THIGH_MEAN: u32 = 52;
 
+    /// Whether `vr` is an input, as the declaration ([`super::INFO`]) says: an input appended
+    /// there is one here (the ranges were kept by hand, and a new input would have had no
+    /// derivative).
     pub fn is_input(vr: u32) -> bool {
-        vr <= HEEL_FORCE || vr == THIGH_ANGLE
+        causality(vr) == Some(legsim_model::Causality::Input)
     }
 
+    /// Whether `vr` is an output, as the declaration says.
     pub fn is_output(vr: u32) -> bool {
-        (ANKLE_TORQUE..=TORQUE_SATURATED).contains(&vr)
+        causality(vr) == Some(legsim_model::Causality::Output)
+    }
+
+    fn causality(vr: u32) -> Option<legsim_model::Causality> {
+        super::INFO.variables.get(vr as usize).map(|v| v.causality)
     }
 }
 
@@ -433,4 +441,29 @@ fn check_section_ends(law: &LawParameters) -> Result<(), String> {
         previous = end;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{INFO, vr};
+
+    #[test]
+    fn the_named_inputs_and_outputs_are_the_declared_ones() {
+        let n = INFO.variables.len() as u32;
+        let inputs: Vec<u32> = (0..n).filter(|&r| vr::is_input(r)).collect();
+        let outputs: Vec<u32> = (0..n).filter(|&r| vr::is_output(r)).collect();
+        use vr::*;
+        assert_eq!(
+            inputs,
+            [ANKLE_ANGLE, ANKLE_VELOCITY, HEEL_FORCE, THIGH_ANGLE]
+        );
+        assert_eq!(
+            outputs,
+            (ANKLE_TORQUE..=TORQUE_SATURATED).collect::<Vec<_>>()
+        );
+        assert!(!vr::is_input(n) && !vr::is_output(n));
+        for (r, name) in [(ANKLE_TORQUE, "ankle_torque"), (THIGH_ANGLE, "thigh_angle")] {
+            assert_eq!(INFO.variables[r as usize].name, name);
+        }
+    }
 }
