@@ -30,6 +30,59 @@ pub enum AngleUnit {
     Deg,
 }
 
+/// Which torque of a legsim results CSV the estimate fits (`legsim estimate --torque`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ResultsTorque {
+    /// The torque that acts on the ankle joint, what an inverse dynamics of the foot gives:
+    /// `plant.applied_torque + plant.stop_torque + J_r d(plant.ankle_velocity)/dt`
+    /// ([`joint_torque`]).
+    #[default]
+    Joint,
+    /// `plant.applied_torque` alone: the drive's delivered torque plus the joint friction.
+    Applied,
+    /// `controller.ankle_torque`: what the controller commanded (its own K, D and theta_eq).
+    Command,
+}
+
+impl ResultsTorque {
+    pub fn name(self) -> &'static str {
+        match self {
+            ResultsTorque::Joint => "joint",
+            ResultsTorque::Applied => "applied",
+            ResultsTorque::Command => "command",
+        }
+    }
+}
+
+/// The drive's rotor inertia reflected to the ankle (kg.m^2) as the plant declares it by
+/// default: `prosthesis_plant::parameters::Parameters::DEFAULT`'s actuator through the plant's
+/// own rule ([`prosthesis_plant::actuator::Actuator::reflected_inertia`]: `reflected_inertia`
+/// if positive, else `rotor_inertia * transmission_ratio^2` = 0.05 kg.m^2). The rotor inertia
+/// behind it is an assumption of the plant (fmu-plant/README.md, *Reference device*: "not
+/// published"); a results CSV does not record the run's value, so a run with another
+/// `plant.reflected_inertia` or `plant.rotor_inertia` needs `--reflected-inertia`.
+pub fn plant_reflected_inertia() -> f64 {
+    let a = prosthesis_plant::parameters::Parameters::DEFAULT.actuator;
+    let m = a.motor;
+    prosthesis_plant::actuator::Actuator {
+        time_constant: a.actuator_time_constant,
+        torque_limit: a.actuator_torque_limit,
+        viscous_friction: a.actuator_viscous_friction,
+        coulomb_friction: a.actuator_coulomb_friction,
+        friction_velocity: a.actuator_friction_velocity,
+        reflected_inertia: a.reflected_inertia,
+        motor: prosthesis_plant::drive::DcMotor {
+            torque_constant: m.motor_torque_constant,
+            resistance: m.motor_resistance,
+            bus_voltage: m.bus_voltage,
+            current_limit: m.motor_current_limit,
+            ratio: m.transmission_ratio,
+            rotor_inertia: m.rotor_inertia,
+        },
+    }
+    .reflected_inertia()
+}
+
 /// How to read a data file.
 #[derive(Clone, Debug)]
 pub struct ReadOptions {
@@ -44,6 +97,11 @@ pub struct ReadOptions {
     pub speed: Option<String>,
     /// OpenSim storage files: side, moments and forces files, heel strikes ([`crate::opensim`]).
     pub opensim: crate::opensim::OpenSimOptions,
+    /// legsim results CSVs: the torque to fit.
+    pub results_torque: ResultsTorque,
+    /// legsim results CSVs: the reflected rotor inertia of the run (kg.m^2) for
+    /// [`ResultsTorque::Joint`]; `None`: the plant's default ([`plant_reflected_inertia`]).
+    pub reflected_inertia: Option<f64>,
 }
 
 impl Default for ReadOptions {
@@ -55,6 +113,8 @@ impl Default for ReadOptions {
             body_mass: None,
             speed: None,
             opensim: crate::opensim::OpenSimOptions::default(),
+            results_torque: ResultsTorque::default(),
+            reflected_inertia: None,
         }
     }
 }
@@ -72,6 +132,8 @@ pub struct GaitData {
     pub stride_period: Option<f64>,
     /// Where the stride period came from.
     pub stride_period_source: String,
+    /// What `tau` is and where it came from (the column or formula).
+    pub torque_source: String,
 }
 
 impl GaitData {
@@ -95,6 +157,7 @@ impl GaitData {
             format: self.format.clone(),
             stride_period: self.stride_period,
             stride_period_source: self.stride_period_source.clone(),
+            torque_source: self.torque_source.clone(),
         }
     }
 }
@@ -151,7 +214,7 @@ pub fn parse_csv(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> 
     let table = Table::parse(text)?;
     let has = |c: &str| table.header.iter().any(|h| h == c);
     if has(legsim_gait::col::GAIT_PHASE) && has(legsim_gait::col::APPLIED_TORQUE) {
-        read_results(text)
+        read_results(text, opts)
     } else if has("ankle_moment_on_foot_Nm") {
         read_winter(&table, opts)
     } else if has("speed") && has("quantity") && has("joint") {
@@ -227,9 +290,9 @@ impl Table {
 /// A results CSV of `legsim run` or `legsim demo` (the paper's workflow turned around: the
 /// impedance of a co-simulated controller from its run): the mean over every complete stride
 /// (the plant's `gait_phase` wraps, as the demo's analysis cuts them) of `plant.ankle_angle`,
-/// `plant.ankle_velocity` and `plant.applied_torque` (the torque that reached the joint,
-/// plantarflexor positive, as the paper measured it), on 100 points of the true gait cycle.
-fn read_results(text: &str) -> Result<GaitData, DataError> {
+/// `plant.ankle_velocity` and the torque `opts.results_torque` names, on 100 points of the true
+/// gait cycle. The default is the torque that acts on the ankle joint ([`joint_torque`]).
+fn read_results(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
     use legsim_gait::{Columns, col};
     fn other(e: impl std::fmt::Display) -> DataError {
         DataError::Other(format!("results CSV: {e:#}"))
@@ -238,19 +301,150 @@ fn read_results(text: &str) -> Result<GaitData, DataError> {
     let cycle = legsim_gait::analyse(&table, usize::MAX).map_err(other)?;
     let phase = table.require(col::GAIT_PHASE).map_err(other)?;
     let strides = legsim_gait::complete_strides(phase);
-    let velocity = table.require("plant.ankle_velocity").map_err(other)?;
-    let velocity = legsim_gait::ensemble(velocity, &strides).map_err(other)?;
+    let velocity_column = table.require(ANKLE_VELOCITY).map_err(other)?;
+    let velocity = legsim_gait::ensemble(velocity_column, &strides).map_err(other)?;
+    let (torque, torque_source) = match opts.results_torque {
+        ResultsTorque::Applied => (
+            cycle.torque.mean.clone(),
+            format!(
+                "{} (the drive's delivered torque plus the joint friction; the stops and the \
+                 rotor inertia left out)",
+                col::APPLIED_TORQUE
+            ),
+        ),
+        ResultsTorque::Command => {
+            let command =
+                table
+                    .require(col::COMMANDED_TORQUE)
+                    .map_err(|_| DataError::MissingColumn {
+                        column: col::COMMANDED_TORQUE.into(),
+                        header: table.names().join(","),
+                    })?;
+            let mean = legsim_gait::ensemble(command, &strides).map_err(other)?;
+            (
+                mean.mean,
+                format!(
+                    "{} (the controller's command, before the drive)",
+                    col::COMMANDED_TORQUE
+                ),
+            )
+        }
+        ResultsTorque::Joint => {
+            let (per_row, source) = joint_torque(&table, opts.reflected_inertia)?;
+            let mean = legsim_gait::ensemble(&per_row, &strides).map_err(other)?;
+            (mean.mean, source)
+        }
+    };
     // 0 .. 99 %: the 100 % point is the next stride's 0 %.
     let points = legsim_gait::POINTS - 1;
     Ok(GaitData {
         t: (0..points).map(|i| i as f64 / points as f64).collect(),
         theta: cycle.angle.mean[..points].to_vec(),
         theta_dot: velocity.mean[..points].to_vec(),
-        tau: cycle.torque.mean[..points].to_vec(),
+        tau: torque[..points].to_vec(),
         format: format!("legsim results ({} strides)", cycle.strides_used),
         stride_period: Some(cycle.stride_duration),
         stride_period_source: "the mean stride of the results (plant.gait_phase)".into(),
+        torque_source,
     })
+}
+
+/// The plant's ankle velocity column (rad/s, dorsiflexion positive).
+pub const ANKLE_VELOCITY: &str = "plant.ankle_velocity";
+
+/// The torque that acts on the ankle joint at every row of a results CSV (plantarflexor
+/// positive: the moment of the shank side on the foot, what an inverse dynamics of the foot
+/// gives), and a line saying how it was formed.
+///
+/// In the plant (fmu-plant/src/system.rs, `evaluate_with`; the neuromuscular subject's path,
+/// fmu-plant/src/amputee.rs, `torques`, the same) the ankle's equation of motion is
+/// `(M_foot + J_r) theta'' + ... = -(applied + stop) + (contact, gravity)`, with
+/// `applied = plant.applied_torque` the drive's delivered torque (after the lag and the
+/// voltage/current envelope) plus the joint friction, `stop = plant.stop_torque` the
+/// range-of-motion stops, and `J_r` the drive's reflected rotor inertia on the ankle's diagonal
+/// of the mass matrix (fmu-plant/src/dynamics.rs; `added_inertia` in the subject's). The rotor
+/// is spun by the joint: of the drive's torque, `J_r theta''` accelerates the rotor and the rest
+/// reaches the foot, so the torque on the foot is
+///
+/// ```text
+/// tau_joint = applied + stop + J_r theta''       (plantarflexor positive)
+/// ```
+///
+/// (an inverse dynamics of the plant's OpenSim model, which leaves the rotor out, returns minus
+/// this as the dorsiflexion moment: tests/python/test_opensim.py checks
+/// `-(applied + stop) - J_r theta''` against it).
+///
+/// `theta''` is the central difference of `plant.ankle_velocity` over the rows' times
+/// (one-sided at the record's ends, which no complete stride uses), per row before the strides
+/// are averaged: `J_r theta''` is a torque at an instant, averaged like the others, while the
+/// derivative of the ensemble-mean velocity would mix strides of different durations (the mean
+/// over strides of `v_i'(s) / T_i` is not `(mean v_i)'(s) / mean T`) and smooth the heel-strike
+/// transients the other columns keep. The velocity is the plant's state (no sensor noise), so
+/// the difference needs no filter; at the 1 ms communication step it is second-order accurate.
+///
+/// Without `plant.stop_torque` (a plant without stops) the stops count as zero, said in the
+/// returned line; without `time`, `plant.ankle_velocity` or `plant.applied_torque` the read is
+/// refused, naming the column.
+pub fn joint_torque<T: legsim_gait::Columns + ?Sized>(
+    table: &T,
+    reflected_inertia: Option<f64>,
+) -> Result<(Vec<f64>, String), DataError> {
+    use legsim_gait::col;
+    let require = |name: &str| {
+        table.column(name).ok_or_else(|| DataError::MissingColumn {
+            column: name.to_owned(),
+            header: format!(
+                "needed for the joint torque (or pass --torque applied|command); {} rows",
+                table.rows()
+            ),
+        })
+    };
+    let time = require(col::TIME)?;
+    let velocity = require(ANKLE_VELOCITY)?;
+    let applied = require(col::APPLIED_TORQUE)?;
+    let stop = table.column(col::STOP_TORQUE);
+    let (inertia, inertia_source) = match reflected_inertia {
+        Some(j) => (j, "--reflected-inertia".to_owned()),
+        None => (
+            plant_reflected_inertia(),
+            "the plant's default, prosthesis_plant::parameters: rotor_inertia * \
+             transmission_ratio^2, an assumption of fmu-plant/README.md, Reference device"
+                .to_owned(),
+        ),
+    };
+    if !(inertia.is_finite() && inertia >= 0.0) {
+        return Err(DataError::Other(format!(
+            "reflected inertia {inertia} kg.m^2 must be finite and >= 0"
+        )));
+    }
+    let n = time.len();
+    let acceleration: Vec<f64> = (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n.saturating_sub(1)));
+            let dt = time[b] - time[a];
+            if b > a && dt > 0.0 {
+                (velocity[b] - velocity[a]) / dt
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let torque = (0..n)
+        .map(|i| applied[i] + stop.map_or(0.0, |s| s[i]) + inertia * acceleration[i])
+        .collect();
+    let stops = if stop.is_some() {
+        format!(" + {}", col::STOP_TORQUE)
+    } else {
+        format!(" ({} not recorded: no stops, taken as 0)", col::STOP_TORQUE)
+    };
+    Ok((
+        torque,
+        format!(
+            "joint torque = {}{stops} + J_r d({})/dt, J_r = {inertia} kg.m^2 ({inertia_source})",
+            col::APPLIED_TORQUE,
+            ANKLE_VELOCITY,
+        ),
+    ))
 }
 
 fn read_generic(table: &Table, opts: &ReadOptions) -> Result<GaitData, DataError> {
@@ -293,6 +487,7 @@ fn read_generic(table: &Table, opts: &ReadOptions) -> Result<GaitData, DataError
         format: "generic".into(),
         stride_period,
         stride_period_source: source,
+        torque_source: "the `torque` column".into(),
     })
 }
 
@@ -340,6 +535,7 @@ fn read_winter(table: &Table, opts: &ReadOptions) -> Result<GaitData, DataError>
         format: "winter2009".into(),
         stride_period: Some(period),
         stride_period_source: source,
+        torque_source: format!("{}{torque_col}", if torque_sign < 0.0 { "-" } else { "" }),
     })
 }
 
@@ -397,6 +593,7 @@ fn read_schwartz(table: &Table, opts: &ReadOptions) -> Result<GaitData, DataErro
         format: "schwartz2008".into(),
         stride_period: Some(period),
         stride_period_source: source,
+        torque_source: format!("{joint} moment (N.m/kg) times --body-mass {mass} kg"),
     })
 }
 

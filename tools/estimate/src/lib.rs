@@ -21,7 +21,7 @@ pub mod storage;
 
 use std::time::Instant;
 
-pub use data::{AngleUnit, DataError, GaitData, Joint, ReadOptions};
+pub use data::{AngleUnit, DataError, GaitData, Joint, ReadOptions, ResultsTorque};
 pub use model::{Impedance, Sections};
 
 /// Highest polynomial order the controller's parameters (`k[0]..k[8]`) can carry.

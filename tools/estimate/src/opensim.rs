@@ -156,6 +156,7 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
         ),
         stride_period: Some(period),
         stride_period_source: "mean heel-strike interval".into(),
+        torque_source: "minus the coordinate's generalized force (`<coordinate>_moment`)".into(),
     })
 }
 

@@ -53,6 +53,7 @@ pub fn params_json(est: &Estimate, extra: Value) -> Value {
             "format": est.data.format,
             "stride_period": est.data.stride_period,
             "stride_period_source": est.data.stride_period_source,
+            "torque_source": est.data.torque_source,
             "extra": extra,
         },
         "samples": {

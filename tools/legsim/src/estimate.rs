@@ -4,13 +4,24 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::ValueEnum;
-use legsim_estimate::{self as est, AngleUnit, Joint, Options, ReadOptions};
+use legsim_estimate::{self as est, AngleUnit, Joint, Options, ReadOptions, ResultsTorque};
 use serde_json::json;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 pub enum JointArg {
     Ankle,
     Knee,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum TorqueArg {
+    /// The torque on the ankle joint: plant.applied_torque + plant.stop_torque + J_r theta''
+    /// (the reflected rotor inertia times the ankle's acceleration).
+    Joint,
+    /// plant.applied_torque: the drive's delivered torque plus the joint friction.
+    Applied,
+    /// controller.ankle_torque: the controller's command.
+    Command,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -95,6 +106,16 @@ pub struct Args {
     /// Outer-search grid points per equilibrium (default by the number of sections).
     #[arg(long)]
     pub grid_points: Option<usize>,
+    /// legsim results CSVs: the torque to fit. joint (default): the torque that acts on the
+    /// ankle joint, plant.applied_torque + plant.stop_torque + J_r d(plant.ankle_velocity)/dt;
+    /// applied: plant.applied_torque alone; command: controller.ankle_torque.
+    #[arg(long, value_enum, default_value = "joint")]
+    pub torque: TorqueArg,
+    /// legsim results CSVs, --torque joint: the run's reflected rotor inertia at the ankle,
+    /// kg.m^2 (default: the plant's declared default, rotor_inertia * transmission_ratio^2 =
+    /// 0.05; a results CSV does not record the run's value).
+    #[arg(long, value_name = "KG_M2")]
+    pub reflected_inertia: Option<f64>,
     /// Do not write the PNG.
     #[arg(long)]
     pub no_plot: bool,
@@ -124,12 +145,21 @@ const STRIDE_PERIOD_RANGE: (f64, f64) = (0.2, 10.0);
 /// Accepted `--body-mass`, kg.
 const BODY_MASS_RANGE: (f64, f64) = (1.0, 500.0);
 
+/// Accepted `--reflected-inertia`, kg.m^2: the plant's own range of `reflected_inertia`
+/// (prosthesis_plant::parameters, 0 to 2).
+const REFLECTED_INERTIA_RANGE: (f64, f64) = (0.0, 2.0);
+
 /// The numeric options the estimation library does not see before reading the data (the
 /// library checks the rest: --stance-end, --grid-step, --grid-points, --theta-eq, ...).
 fn check_numbers(args: &Args) -> anyhow::Result<()> {
     for (name, value, (lo, hi)) in [
         ("--stride-period", args.stride_period, STRIDE_PERIOD_RANGE),
         ("--body-mass", args.body_mass, BODY_MASS_RANGE),
+        (
+            "--reflected-inertia",
+            args.reflected_inertia,
+            REFLECTED_INERTIA_RANGE,
+        ),
     ] {
         if let Some(v) = value
             && !(lo..=hi).contains(&v)
@@ -187,6 +217,12 @@ fn read_options(args: &Args) -> ReadOptions {
             strike_column: args.strike_column.clone(),
             events: args.events.clone(),
         },
+        results_torque: match args.torque {
+            TorqueArg::Joint => ResultsTorque::Joint,
+            TorqueArg::Applied => ResultsTorque::Applied,
+            TorqueArg::Command => ResultsTorque::Command,
+        },
+        reflected_inertia: args.reflected_inertia,
     }
 }
 
@@ -233,6 +269,7 @@ fn order_sweep(data: &est::GaitData, opts: &Options) -> anyhow::Result<serde_jso
 }
 
 fn print_summary(e: &est::Estimate) {
+    println!("data: {}; torque: {}", e.data.format, e.data.torque_source);
     println!(
         "status {}  cost {:.4} N.m  rmse {:.4} N.m  r2 {:.4}  ({} QPs, {:.3} s)",
         e.status, e.fit.cost, e.fit.rmse, e.fit.r2, e.qp_solves, e.elapsed_s
@@ -274,6 +311,8 @@ fn write_outputs(
         "angle_unit": format!("{:?}", args.angle_unit).to_lowercase(),
         "body_mass": args.body_mass,
         "speed": args.speed,
+        "torque": format!("{:?}", args.torque).to_lowercase(),
+        "reflected_inertia": args.reflected_inertia,
         "order_sweep": sweep,
     });
     let doc = est::output::params_json(e, extra);
