@@ -840,6 +840,107 @@ mod tests {
         }
     }
 
+    /// A results table of `rows` rows at 1 ms: velocity `sin(w t)`, applied torque `2 + t`,
+    /// and (optionally) a stop torque of 5 N.m on the rows 10..20.
+    fn torque_table(rows: usize, with_stop: bool) -> legsim_gait::Table {
+        let w = 3.0;
+        let t: Vec<f64> = (0..rows).map(|i| i as f64 * 1e-3).collect();
+        let mut columns = vec![
+            ("time".to_owned(), t.clone()),
+            (
+                ANKLE_VELOCITY.to_owned(),
+                t.iter().map(|t| (w * t).sin()).collect(),
+            ),
+            (
+                legsim_gait::col::APPLIED_TORQUE.to_owned(),
+                t.iter().map(|t| 2.0 + t).collect(),
+            ),
+        ];
+        if with_stop {
+            columns.push((
+                legsim_gait::col::STOP_TORQUE.to_owned(),
+                (0..rows)
+                    .map(|i| if (10..20).contains(&i) { 5.0 } else { 0.0 })
+                    .collect(),
+            ));
+        }
+        legsim_gait::Table::from_columns(columns).unwrap()
+    }
+
+    #[test]
+    fn the_joint_torque_adds_the_stops_and_the_rotors_inertial_torque() {
+        let (rows, w, j) = (100, 3.0, 0.05);
+        let (tau, source) = joint_torque(&torque_table(rows, true), None).unwrap();
+        assert_eq!(j, plant_reflected_inertia(), "the plant's declared default");
+        assert!(source.contains("plant.stop_torque") && source.contains("0.05 kg.m^2"));
+        for (i, tau) in tau.iter().enumerate().take(rows - 1).skip(1) {
+            let t = i as f64 * 1e-3;
+            let stop = if (10..20).contains(&i) { 5.0 } else { 0.0 };
+            // The central difference of sin(w t) over 2 ms: w cos(w t) to (w h)^2 / 6.
+            let expected = 2.0 + t + stop + j * w * (w * t).cos();
+            assert!(
+                (tau - expected).abs() < 1e-6,
+                "row {i}: {tau} vs {expected}"
+            );
+        }
+        // A given inertia replaces the default; zero leaves applied + stop.
+        let (tau, source) = joint_torque(&torque_table(rows, true), Some(0.0)).unwrap();
+        assert!(source.contains("--reflected-inertia"), "{source}");
+        assert!((tau[15] - (2.0 + 0.015 + 5.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_missing_stop_column_is_said_and_a_missing_velocity_refused() {
+        let (_, source) = joint_torque(&torque_table(50, false), None).unwrap();
+        assert!(
+            source.contains("plant.stop_torque not recorded"),
+            "{source}"
+        );
+        let table = legsim_gait::Table::from_columns(vec![
+            ("time".to_owned(), vec![0.0, 1e-3, 2e-3]),
+            (
+                legsim_gait::col::APPLIED_TORQUE.to_owned(),
+                vec![1.0, 1.0, 1.0],
+            ),
+        ])
+        .unwrap();
+        let err = joint_torque(&table, None).unwrap_err().to_string();
+        assert!(err.contains("plant.ankle_velocity"), "{err}");
+        // The command source needs the controller's column, and says so.
+        let opts = ReadOptions {
+            results_torque: ResultsTorque::Command,
+            ..ReadOptions::default()
+        };
+        let err = parse_csv(&results_csv(), &opts).unwrap_err().to_string();
+        assert!(err.contains("controller.ankle_torque"), "{err}");
+    }
+
+    #[test]
+    fn the_results_torque_sources_differ_as_their_columns_do() {
+        // The synthetic results have no stop torque: the joint torque is the applied torque
+        // plus the rotor's J_r theta'', whose stride mean is zero over a periodic velocity.
+        let read = |results_torque| {
+            let opts = ReadOptions {
+                results_torque,
+                ..ReadOptions::default()
+            };
+            parse_csv(&results_csv(), &opts).unwrap()
+        };
+        let (joint, applied) = (read(ResultsTorque::Joint), read(ResultsTorque::Applied));
+        assert!(joint.torque_source.starts_with("joint torque"));
+        assert!(applied.torque_source.starts_with("plant.applied_torque"));
+        let diff: Vec<f64> = joint
+            .tau
+            .iter()
+            .zip(&applied.tau)
+            .map(|(a, b)| a - b)
+            .collect();
+        let mean = diff.iter().sum::<f64>() / diff.len() as f64;
+        let largest = diff.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        assert!(largest > 1e-3, "the rotor term is there: {largest}");
+        assert!(mean.abs() < 0.05 * largest, "mean {mean} of {largest}");
+    }
+
     #[test]
     fn derivative_of_a_sine_is_second_order() {
         let n = 200;
