@@ -1,7 +1,7 @@
 //! Target `estimate_csv`: `legsim_estimate::data::parse_csv` (the reader behind `read_file`) on
 //! arbitrary UTF-8 (CSV or OpenSim storage text), under option sets chosen by the first byte. `Ok` data must be usable: every
 //! sample finite.
-use legsim_estimate::data::{AngleUnit, Joint, ReadOptions, parse_csv};
+use legsim_estimate::data::{AngleUnit, Joint, ReadOptions, ResultsTorque, parse_csv};
 
 pub fn estimate_csv(data: &[u8]) {
     let Some((&selector, rest)) = data.split_first() else {
@@ -39,6 +39,14 @@ pub fn estimate_csv(data: &[u8]) {
             events: (selector & 128 != 0).then(|| vec![0.0, 1.0, 2.0]),
             ..Default::default()
         },
+        // legsim results CSVs: every torque source, by the selector's bit count (its bits are
+        // all taken above).
+        results_torque: match selector.count_ones() % 3 {
+            0 => ResultsTorque::Joint,
+            1 => ResultsTorque::Applied,
+            _ => ResultsTorque::Command,
+        },
+        reflected_inertia: None,
     };
     if let Ok(d) = parse_csv(text, &opts) {
         for (name, v) in [
