@@ -200,17 +200,19 @@ fn set_b_is_estimated_back_from_its_run_on_the_treadmill() {
     let joint = errors(&truth, &estimate("joint"), "joint");
     let applied = errors(&truth, &estimate("applied"), "applied");
 
-    // The controller's own command: its K, D and theta_eq up to the phase (measured on this
-    // run: theta_eq within 0.004 and 0.021 rad, K's section means within 1.5 and 4 N.m/rad of
-    // 35.6 and 82.0). The bounds leave a factor of about 2.
+    // The controller's own command: its K, D and theta_eq up to the phase the controller keeps
+    // (tools/estimate/README.md). Measured on this run, stance sections 0-0.40 and 0.40-0.63:
+    // theta_eq off by 0.0065 and 0.0102 rad, K's section means by 1.7 and 4.5 N.m/rad (of 35.6
+    // and 82.0), D's by 1.3 and 0.6 N.m.s/rad (of 0.23 and 0.02: D is weakly identified). The
+    // bounds are about twice the largest of each.
     for (j, e) in command.iter().enumerate() {
         assert!(
-            e[2].abs() < 0.04,
+            e[2].abs() < 0.025,
             "command, section {j}: theta_eq off by {}",
             e[2]
         );
-        assert!(e[0].abs() < 8.0, "command, section {j}: K off by {}", e[0]);
-        assert!(e[1].abs() < 2.0, "command, section {j}: D off by {}", e[1]);
+        assert!(e[0].abs() < 9.0, "command, section {j}: K off by {}", e[0]);
+        assert!(e[1].abs() < 2.5, "command, section {j}: D off by {}", e[1]);
     }
     // The joint torque carries the drive, the stops and the rotor: its estimate is further from
     // the controller's law than the command's in the stance equilibria (summed), and the
