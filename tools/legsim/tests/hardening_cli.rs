@@ -315,6 +315,7 @@ fn numeric_options_of_estimate_are_refused_by_name_or_run_bounded() {
         "--sections",
         "--order-k",
         "--order-d",
+        "--reflected-inertia",
     ];
     let mut values: Vec<String> = NUMBERS.iter().map(|s| s.to_string()).collect();
     values.extend(["100000000".into(), "18446744073709551616".into()]);
