@@ -109,8 +109,8 @@ pub struct Args {
     /// legsim results CSVs: the torque to fit. joint (default): the torque that acts on the
     /// ankle joint, plant.applied_torque + plant.stop_torque + J_r d(plant.ankle_velocity)/dt;
     /// applied: plant.applied_torque alone; command: controller.ankle_torque.
-    #[arg(long, value_enum, default_value = "joint")]
-    pub torque: TorqueArg,
+    #[arg(long, value_enum)]
+    pub torque: Option<TorqueArg>,
     /// legsim results CSVs, --torque joint: the run's reflected rotor inertia at the ankle,
     /// kg.m^2 (default: the plant's declared default, rotor_inertia * transmission_ratio^2 =
     /// 0.05; a results CSV does not record the run's value).
@@ -127,6 +127,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let read = read_options(&args);
     let data = est::data::read_file(&args.data, &read)
         .with_context(|| format!("reading {}", args.data.display()))?;
+    check_results_options(&args, &data)?;
     let opts = estimate_options(&args)?;
     let sweep = if args.order_sweep {
         Some(order_sweep(&data, &opts)?)
@@ -175,6 +176,33 @@ fn check_numbers(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `--torque` and `--reflected-inertia` say which torque of a legsim results CSV to fit: on
+/// other data they would be silently ignored, so they are refused, as is a rotor inertia for a
+/// torque that has no rotor term.
+fn check_results_options(args: &Args, data: &est::GaitData) -> anyhow::Result<()> {
+    let results = data.format.starts_with("legsim results");
+    if !results {
+        for (name, given) in [
+            ("--torque", args.torque.is_some()),
+            ("--reflected-inertia", args.reflected_inertia.is_some()),
+        ] {
+            if given {
+                bail!(
+                    "{name} applies to a legsim results CSV only ({} is read as {})",
+                    args.data.display(),
+                    data.format
+                );
+            }
+        }
+    }
+    if args.reflected_inertia.is_some()
+        && !matches!(args.torque.unwrap_or(TorqueArg::Joint), TorqueArg::Joint)
+    {
+        bail!("--reflected-inertia applies to --torque joint only (the rotor's term)");
+    }
+    Ok(())
+}
+
 /// The output rule over `--data`, `--moments`, `--forces` and the outputs (`--out` and the
 /// .ssv and .png beside it).
 fn check_outputs(args: &Args) -> anyhow::Result<()> {
@@ -217,7 +245,7 @@ fn read_options(args: &Args) -> ReadOptions {
             strike_column: args.strike_column.clone(),
             events: args.events.clone(),
         },
-        results_torque: match args.torque {
+        results_torque: match args.torque.unwrap_or(TorqueArg::Joint) {
             TorqueArg::Joint => ResultsTorque::Joint,
             TorqueArg::Applied => ResultsTorque::Applied,
             TorqueArg::Command => ResultsTorque::Command,
@@ -311,7 +339,10 @@ fn write_outputs(
         "angle_unit": format!("{:?}", args.angle_unit).to_lowercase(),
         "body_mass": args.body_mass,
         "speed": args.speed,
-        "torque": format!("{:?}", args.torque).to_lowercase(),
+        // The torque fitted of a legsim results CSV (null for other data).
+        "torque": e.data.format.starts_with("legsim results").then(|| {
+            format!("{:?}", args.torque.unwrap_or(TorqueArg::Joint)).to_lowercase()
+        }),
         "reflected_inertia": args.reflected_inertia,
         "order_sweep": sweep,
     });

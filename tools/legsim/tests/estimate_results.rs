@@ -233,3 +233,25 @@ fn set_b_is_estimated_back_from_its_run_on_the_treadmill() {
         "command {command:?} applied {applied:?}"
     );
 }
+
+#[test]
+fn the_results_torque_options_are_refused_on_other_data() {
+    let winter = harness::workspace_root().join("data/winter2009_reference_every3.csv");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("params.json");
+    for extra in [["--torque", "command"], ["--reflected-inertia", "0.05"]] {
+        let o = Command::new(LEGSIM)
+            .args(["estimate", "--data", winter.to_str().unwrap(), "--set", "B"])
+            .args(extra)
+            .args(["--no-plot", "--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{extra:?} accepted on Winter's data");
+        assert!(
+            stderr.contains(extra[0]) && stderr.contains("legsim results CSV only"),
+            "{extra:?}: {stderr}"
+        );
+        assert!(!out.exists(), "{extra:?}: params.json written");
+    }
+}
