@@ -391,12 +391,11 @@ pub fn joint_torque<T: legsim_gait::Columns + ?Sized>(
 ) -> Result<(Vec<f64>, String), DataError> {
     use legsim_gait::col;
     let require = |name: &str| {
-        table.column(name).ok_or_else(|| DataError::MissingColumn {
-            column: name.to_owned(),
-            header: format!(
-                "needed for the joint torque (or pass --torque applied|command); {} rows",
-                table.rows()
-            ),
+        table.column(name).ok_or_else(|| {
+            DataError::Other(format!(
+                "results CSV: missing column `{name}`, needed for the torque on the ankle joint \
+                 (--torque joint, the default); --torque applied or command fits another torque"
+            ))
         })
     };
     let time = require(col::TIME)?;
