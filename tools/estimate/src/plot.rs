@@ -20,9 +20,30 @@ fn register_font() {
 /// Width and height of the figure, pixels.
 pub const SIZE: (u32, u32) = (900, 1000);
 
+/// A known impedance law to draw against the estimate (e.g. the controller's parameter set a
+/// results CSV was run with): its K, D and theta_eq as functions of the gait fraction.
+pub struct Reference<'a> {
+    /// Legend label, e.g. `B_tuned`.
+    pub label: &'a str,
+    pub stiffness: &'a dyn Fn(f64) -> f64,
+    pub damping: &'a dyn Fn(f64) -> f64,
+    pub theta_eq: &'a dyn Fn(f64) -> f64,
+}
+
 /// Draws the three-panel figure on `root` (a [`SIZE`] bitmap; the caller writes the file,
 /// so that it can replace it atomically).
 pub fn draw(est: &Estimate, root: &Area, title: &str) -> Result<(), String> {
+    draw_against(est, None, root, title)
+}
+
+/// [`draw`], with `reference`'s K and D beside the estimate's and its law's torque on the
+/// data's angle and velocity beside the fit.
+pub fn draw_against(
+    est: &Estimate,
+    reference: Option<&Reference>,
+    root: &Area,
+    title: &str,
+) -> Result<(), String> {
     register_font();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let root = root
@@ -33,9 +54,35 @@ pub fn draw(est: &Estimate, root: &Area, title: &str) -> Result<(), String> {
     let ts: Vec<f64> = (0..=1000).map(|i| i as f64 / 1000.0).collect();
     let k: Vec<(f64, f64)> = ts.iter().map(|&t| (t, imp.stiffness(t))).collect();
     let d: Vec<(f64, f64)> = ts.iter().map(|&t| (t, imp.damping(t))).collect();
-    line_panel(&panels[0], "stiffness K (N.m/rad)", &[(&k, BLUE, "K(t)")])?;
-    line_panel(&panels[1], "damping D (N.m.s/rad)", &[(&d, RED, "D(t)")])?;
-    torque_panel(&panels[2], est)
+    let Some(r) = reference else {
+        line_panel(&panels[0], "stiffness K (N.m/rad)", &[(&k, BLUE, "K(t)")])?;
+        line_panel(&panels[1], "damping D (N.m.s/rad)", &[(&d, RED, "D(t)")])?;
+        return torque_panel(&panels[2], est, None);
+    };
+    let k_ref: Vec<(f64, f64)> = ts.iter().map(|&t| (t, (r.stiffness)(t))).collect();
+    let d_ref: Vec<(f64, f64)> = ts.iter().map(|&t| (t, (r.damping)(t))).collect();
+    let (k_label, d_label) = (format!("K, {}", r.label), format!("D, {}", r.label));
+    line_panel(
+        &panels[0],
+        "stiffness K (N.m/rad)",
+        &[(&k, BLUE, "K(t), estimated"), (&k_ref, BLACK, &k_label)],
+    )?;
+    line_panel(
+        &panels[1],
+        "damping D (N.m.s/rad)",
+        &[(&d, RED, "D(t), estimated"), (&d_ref, BLACK, &d_label)],
+    )?;
+    let law: Vec<(f64, f64)> = (0..est.data.len())
+        .map(|i| {
+            let t = est.data.t[i];
+            let theta = est.data.theta[i] - (r.theta_eq)(t);
+            (
+                t,
+                (r.stiffness)(t) * theta + (r.damping)(t) * est.data.theta_dot[i],
+            )
+        })
+        .collect();
+    torque_panel(&panels[2], est, Some((&law, r.label)))
 }
 
 /// A named curve: points, colour, legend label.
@@ -101,7 +148,12 @@ fn legend<'a, DB: DrawingBackend + 'a>(
         .map_err(|e| e.to_string())
 }
 
-fn torque_panel(area: &Area, est: &Estimate) -> Result<(), String> {
+/// The data, the fit and optionally a reference law's torque on the same samples.
+fn torque_panel(
+    area: &Area,
+    est: &Estimate,
+    reference: Option<(&Vec<(f64, f64)>, &str)>,
+) -> Result<(), String> {
     let data: Vec<(f64, f64)> = est
         .data
         .t
@@ -116,7 +168,12 @@ fn torque_panel(area: &Area, est: &Estimate) -> Result<(), String> {
         .copied()
         .zip(est.tau_fit.iter().copied())
         .collect();
-    let (lo, hi) = range_of(data.iter().chain(&fit).map(|p| p.1));
+    let (lo, hi) = range_of(
+        data.iter()
+            .chain(&fit)
+            .chain(reference.into_iter().flat_map(|r| r.0))
+            .map(|p| p.1),
+    );
     let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(35)
@@ -141,5 +198,12 @@ fn torque_panel(area: &Area, est: &Estimate) -> Result<(), String> {
         .map_err(|e| e.to_string())?
         .label(label)
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN));
+    if let Some((law, name)) = reference {
+        chart
+            .draw_series(LineSeries::new(law.iter().copied(), BLACK.stroke_width(1)))
+            .map_err(|e| e.to_string())?
+            .label(format!("{name}'s law on the data's angle and velocity"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+    }
     legend(&mut chart)
 }

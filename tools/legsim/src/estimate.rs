@@ -116,6 +116,12 @@ pub struct Args {
     /// 0.05; a results CSV does not record the run's value).
     #[arg(long, value_name = "KG_M2")]
     pub reflected_inertia: Option<f64>,
+    /// Compare with one of the paper's controller parameter sets (A_optimized, A_tuned, ...,
+    /// D_tuned) as the controller evaluates it (its K and D clamped at 0): K, D and theta_eq
+    /// per section, tuned and estimated, printed, in params.json (`compare`) and drawn in the
+    /// PNG. For a results CSV of a run of that set.
+    #[arg(long, value_name = "SET")]
+    pub compare: Option<String>,
     /// Do not write the PNG.
     #[arg(long)]
     pub no_plot: bool,
@@ -134,10 +140,103 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         None
     };
+    let law = args.compare.as_deref().map(paper_law).transpose()?;
     let estimate = est::estimate(&data, &opts)?;
-    write_outputs(&args, &estimate, sweep)?;
+    let comparison = law.as_ref().map(|law| compare(law, &estimate));
+    write_outputs(&args, &estimate, sweep, law.as_ref(), comparison)?;
     print_summary(&estimate);
+    if let Some(law) = &law {
+        print_comparison(law, &estimate);
+    }
     Ok(())
+}
+
+/// One of the paper's controller parameter sets, as the controller's law.
+struct PaperLaw {
+    name: String,
+    law: impedance_controller::law::LawParameters,
+}
+
+impl PaperLaw {
+    fn at(&self, s: f64) -> impedance_controller::law::Impedance {
+        impedance_controller::law::impedance(&self.law, s)
+    }
+}
+
+fn paper_law(name: &str) -> anyhow::Result<PaperLaw> {
+    let set = impedance_controller::paper::paper_set(name).with_context(|| {
+        let names: Vec<String> = impedance_controller::paper::paper_sets()
+            .into_iter()
+            .map(|s| s.name)
+            .collect();
+        format!("--compare {name:?}: not one of the paper's sets {names:?}")
+    })?;
+    let mut controller = impedance_controller::controller::Controller::default();
+    set.apply_to(&mut controller)
+        .map_err(|e| anyhow::anyhow!("--compare {name}: {e}"))?;
+    Ok(PaperLaw {
+        name: set.name,
+        law: controller.law,
+    })
+}
+
+/// Per section of the estimate: the means over its samples of the reference's and the
+/// estimate's K and D, and of the reference's theta_eq, beside the estimated theta_eq.
+fn compare(law: &PaperLaw, e: &est::Estimate) -> serde_json::Value {
+    let sections = &e.impedance.sections;
+    let ends = sections.ends();
+    let rows: Vec<_> = (0..sections.count())
+        .map(|j| {
+            let t: Vec<f64> = e
+                .data
+                .t
+                .iter()
+                .copied()
+                .filter(|&t| sections.index_of(t) == j)
+                .collect();
+            let mean = |f: &dyn Fn(f64) -> f64| {
+                t.iter().map(|&t| f(t)).sum::<f64>() / t.len().max(1) as f64
+            };
+            json!({
+                "from": if j == 0 { 0.0 } else { ends[j - 1] },
+                "to": ends[j],
+                "k_reference": mean(&|t| law.at(t).stiffness),
+                "k_estimated": mean(&|t| e.impedance.stiffness(t)),
+                "d_reference": mean(&|t| law.at(t).damping),
+                "d_estimated": mean(&|t| e.impedance.damping(t)),
+                "theta_eq_reference": mean(&|t| law.at(t).theta_eq),
+                "theta_eq_estimated": e.impedance.theta_eq[j],
+            })
+        })
+        .collect();
+    json!({
+        "set": law.name,
+        "what": "per section of the estimate, the means over its samples of K (N.m/rad), D \
+                 (N.m.s/rad) and the reference's theta_eq (rad), and the estimated theta_eq",
+        "sections": rows,
+    })
+}
+
+fn print_comparison(law: &PaperLaw, e: &est::Estimate) {
+    let doc = compare(law, e);
+    println!(
+        "against {} (section means; reference / estimated):",
+        law.name
+    );
+    for row in doc["sections"].as_array().into_iter().flatten() {
+        let v = |key: &str| row[key].as_f64().unwrap_or(f64::NAN);
+        println!(
+            "  {:.2}-{:.2}: K {:.2} / {:.2} N.m/rad, D {:.3} / {:.3} N.m.s/rad, theta_eq {:.4} / {:.4} rad",
+            v("from"),
+            v("to"),
+            v("k_reference"),
+            v("k_estimated"),
+            v("d_reference"),
+            v("d_estimated"),
+            v("theta_eq_reference"),
+            v("theta_eq_estimated")
+        );
+    }
 }
 
 /// Accepted `--stride-period`, s: a human stride takes about 1 s.
@@ -331,6 +430,8 @@ fn write_outputs(
     args: &Args,
     e: &est::Estimate,
     sweep: Option<serde_json::Value>,
+    law: Option<&PaperLaw>,
+    comparison: Option<serde_json::Value>,
 ) -> anyhow::Result<()> {
     let extra = json!({
         "data": args.data.display().to_string(),
@@ -346,7 +447,10 @@ fn write_outputs(
         "reflected_inertia": args.reflected_inertia,
         "order_sweep": sweep,
     });
-    let doc = est::output::params_json(e, extra);
+    let mut doc = est::output::params_json(e, extra);
+    if let (Some(c), Some(map)) = (comparison, doc.as_object_mut()) {
+        map.insert("compare".into(), c);
+    }
     write(&args.out, &serde_json::to_string_pretty(&doc)?)?;
     let name = args
         .out
@@ -356,16 +460,39 @@ fn write_outputs(
     write(&args.out.with_extension("ssv"), &ssv)?;
     if !args.no_plot {
         let png = args.out.with_extension("png");
+        // A results CSV's torque is named: the same run gives different fits of each.
+        let torque = e
+            .data
+            .format
+            .starts_with("legsim results")
+            .then(|| {
+                format!(
+                    ", {} torque",
+                    format!("{:?}", args.torque.unwrap_or(TorqueArg::Joint)).to_lowercase()
+                )
+            })
+            .unwrap_or_default();
         let title = format!(
-            "{} impedance, {} (RMSE {:.2} N.m)",
+            "{} impedance, {}{torque} (RMSE {:.2} N.m)",
             format!("{:?}", args.joint).to_lowercase(),
             args.set
                 .as_deref()
                 .map_or("custom sections".into(), |s| format!("set {s}")),
             e.fit.rmse
         );
+        let (k, d, q) = (
+            |t: f64| law.map_or(0.0, |l| l.at(t).stiffness),
+            |t: f64| law.map_or(0.0, |l| l.at(t).damping),
+            |t: f64| law.map_or(0.0, |l| l.at(t).theta_eq),
+        );
+        let reference = law.map(|l| est::plot::Reference {
+            label: &l.name,
+            stiffness: &k,
+            damping: &d,
+            theta_eq: &q,
+        });
         legsim_sweep::png::write_atomic(&png, est::plot::SIZE, |root| {
-            est::plot::draw(e, root, &title).map_err(anyhow::Error::msg)
+            est::plot::draw_against(e, reference.as_ref(), root, &title).map_err(anyhow::Error::msg)
         })?;
     }
     Ok(())

@@ -197,6 +197,7 @@ fn set_b_is_estimated_back_from_its_run_on_the_treadmill() {
     };
     let truth = Tuned::set_b();
     let command = errors(&truth, &estimate("command"), "command");
+    compare_agrees(&truth, &results, dir.path());
     let joint = errors(&truth, &estimate("joint"), "joint");
     let applied = errors(&truth, &estimate("applied"), "applied");
 
@@ -232,6 +233,59 @@ fn set_b_is_estimated_back_from_its_run_on_the_treadmill() {
         off(&command) <= off(&applied),
         "command {command:?} applied {applied:?}"
     );
+}
+
+/// `legsim estimate --compare B_tuned`: its per-section table (the controller's law through
+/// `impedance_controller::law::impedance`) agrees with this test's own evaluation of the tuned
+/// law, and the figure is drawn.
+fn compare_agrees(truth: &Tuned, results: &Path, dir: &Path) {
+    let out = dir.join("compare.json");
+    let stdout = run(&[
+        "estimate",
+        "--data",
+        results.to_str().unwrap(),
+        "--set",
+        "B",
+        "--torque",
+        "command",
+        "--compare",
+        "B_tuned",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(stdout.contains("against B_tuned"), "{stdout}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let rows = doc["compare"]["sections"].as_array().unwrap();
+    assert_eq!(rows.len(), 3, "set B's three sections");
+    let est = Estimated::read(&out);
+    for (j, &section) in STANCE_SECTIONS.iter().enumerate() {
+        let v = |key: &str| rows[j][key].as_f64().unwrap();
+        let pairs = [
+            (
+                v("k_reference"),
+                section_mean(|s| truth.stiffness(s), section),
+            ),
+            (
+                v("d_reference"),
+                section_mean(|s| truth.damping(s), section),
+            ),
+            (v("theta_eq_reference"), truth.theta_eq[j]),
+            (
+                v("k_estimated"),
+                section_mean(|s| est.stiffness(s), section),
+            ),
+            (v("theta_eq_estimated"), est.theta_eq[j]),
+        ];
+        for (i, (cli, here)) in pairs.iter().enumerate() {
+            assert!(
+                (cli - here).abs() <= 1e-9 * here.abs().max(1.0),
+                "section {j}, value {i}: --compare {cli} vs {here}"
+            );
+        }
+    }
+    let png = std::fs::read(out.with_extension("png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000);
 }
 
 #[test]
