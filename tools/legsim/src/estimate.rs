@@ -461,17 +461,12 @@ fn write_outputs(
     if !args.no_plot {
         let png = args.out.with_extension("png");
         // A results CSV's torque is named: the same run gives different fits of each.
-        let torque = e
-            .data
-            .format
-            .starts_with("legsim results")
-            .then(|| {
-                format!(
-                    ", {} torque",
-                    format!("{:?}", args.torque.unwrap_or(TorqueArg::Joint)).to_lowercase()
-                )
-            })
-            .unwrap_or_default();
+        let torque = if e.data.format.starts_with("legsim results") {
+            let name = format!("{:?}", args.torque.unwrap_or(TorqueArg::Joint));
+            format!(", {} torque", name.to_lowercase())
+        } else {
+            String::new()
+        };
         let title = format!(
             "{} impedance, {}{torque} (RMSE {:.2} N.m)",
             format!("{:?}", args.joint).to_lowercase(),
