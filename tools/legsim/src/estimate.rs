@@ -486,7 +486,7 @@ fn write_outputs(
             damping: &d,
             theta_eq: &q,
         });
-        legsim_sweep::png::write_atomic(&png, est::plot::SIZE, |root| {
+        legsim_figure::png::write_atomic(&png, est::plot::SIZE, |root| {
             est::plot::draw_against(e, reference.as_ref(), root, &title).map_err(anyhow::Error::msg)
         })?;
     }
