@@ -6,8 +6,6 @@
 //! - [`shard`]: `I/N` slices of the runs (round robin on the run index).
 //! - [`metrics`]: gait metrics of one run's results, as the demo's analysis defines them.
 //! - [`parquet`]: `runs.csv` as an Apache Parquet file.
-//! - [`png`]: PNG figures drawn in memory and written atomically (also the demo's and the
-//!   estimator's).
 //! - [`plot`]: a heat map (two parameters) or a line (one) of a metric of `runs.csv`.
 //! - [`resume`]: the fixed options recorded beside `runs.csv`, checked before resuming.
 //! - [`runs`]: the `runs.csv` table: writing, resuming, merging shards.
