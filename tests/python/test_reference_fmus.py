@@ -292,6 +292,23 @@ def test_clocks_are_refused_by_name(legsim, tmp_path):
 
 
 @pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_the_run_says_where_its_step_came_from(legsim, tmp_path, version):
+    """Resource gives no stepSize: the run says it took fmpy's rule (0.002 s for its 1 s, as
+    --help states); Dahlquist's comes from its DefaultExperiment, --step from the command."""
+    for model, args, said in [
+        ("Resource", [], "step 0.002 s (fmpy's rule: no step from --step, the SSD or the FMUs"),
+        ("Dahlquist", [], "step 0.1 s (the FMUs' DefaultExperiment stepSize)"),
+        ("Dahlquist", ["--step", "0.5"], "step 0.5 s (--step)"),
+    ]:
+        out = tmp_path / f"{model}.csv"
+        run = subprocess.run([str(legsim), "run", str(reference_fmu(version, model)),
+                              "--out", str(out), *args],
+                             capture_output=True, text=True, timeout=60)
+        assert run.returncode == 0, run.stderr
+        assert said in run.stderr, run.stderr
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
 def test_a_step_longer_than_the_run_is_refused_before_anything_runs(legsim, tmp_path, version):
     """Dahlquist's DefaultExperiment is 10 s in steps of 0.1 s. A --step of 100 s, or a
     --stop-time of 0.05 s with the FMU's own step, would take no step: refused by name (where

@@ -33,7 +33,10 @@ mod stages;
 mod step_control;
 
 pub use assignments::{check_assignments, check_assignments_with};
-pub use experiment::{MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, check_experiment, check_options};
+pub use experiment::{
+    MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, STEP_FROM_OPTION, STEP_FROM_RULE, check_experiment,
+    check_options,
+};
 pub use step_control::{Rollback, coupling_error};
 
 use members::Member;
@@ -122,6 +125,9 @@ pub struct RunSummary {
     pub stop_time: f64,
     /// The communication step, s.
     pub step: f64,
+    /// Where [`RunSummary::step`] came from: `--step`, the SSD's baseStepSize, the FMUs'
+    /// DefaultExperiment stepSize, or fmpy's rule ([`STEP_FROM_RULE`]).
+    pub step_from: &'static str,
     /// The CSV header after `time`: `INSTANCE.VARIABLE` per recorded column.
     pub columns: Vec<String>,
     /// Attempted steps that were undone and redone shorter (0 without rollback).
@@ -301,7 +307,7 @@ fn run_capturing<W: Write>(
         &reuse,
         options.keep_units,
     )?;
-    let (start, stop, step) = experiment::experiment(system, &members, options)?;
+    let (start, stop, step, step_from) = experiment::experiment(system, &members, options)?;
     let mut control = match &options.rollback {
         Some(r) => {
             let levels = step_control::substep_levels(step, r.min_step)?;
@@ -359,6 +365,7 @@ fn run_capturing<W: Write>(
             .as_ref()
             .map_or(plan.start + plan.steps as f64 * plan.step, |e| e.time),
         step: plan.step,
+        step_from,
         columns: plan.recording.columns.clone(),
         rejected_steps: control.as_ref().map_or(0, |c| c.rejected_steps),
         substeps: control.as_ref().map_or(0, |c| c.substeps),

@@ -242,12 +242,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.out {
         eprintln!(
-            "legsim run: {} rows ({} columns) from t = {} to {} s, step {} s -> {}",
+            "legsim run: {} rows ({} columns) from t = {} to {} s, step {} s ({}) -> {}",
             summary.rows,
             summary.columns.len(),
             summary.start_time,
             summary.stop_time,
             summary.step,
+            summary.step_from,
             path.display()
         );
     }

@@ -36,7 +36,7 @@ pub(super) fn experiment(
     system: &SystemStructure,
     members: &[Member],
     options: &RunOptions,
-) -> Result<(f64, f64, f64)> {
+) -> Result<(f64, f64, f64, &'static str)> {
     let fmu_experiments = || {
         members
             .iter()
@@ -64,15 +64,20 @@ pub(super) fn experiment(
                 .reduce(f64::max)
         })
         .ok_or_else(|| anyhow!("no stop time: pass --stop-time"))?;
-    let step = options
-        .step
-        .or(system.experiment.base_step_size)
-        .or_else(|| {
-            fmu_experiments()
-                .filter_map(|d| d.step_size)
-                .reduce(f64::min)
-        })
-        .unwrap_or_else(|| default_step(stop - start));
+    let fmu_step = || {
+        fmu_experiments()
+            .filter_map(|d| d.step_size)
+            .reduce(f64::min)
+    };
+    let (step, step_from) = if let Some(step) = options.step {
+        (step, STEP_FROM_OPTION)
+    } else if let Some(step) = system.experiment.base_step_size {
+        (step, "the SSD's baseStepSize")
+    } else if let Some(step) = fmu_step() {
+        (step, "the FMUs' DefaultExperiment stepSize")
+    } else {
+        (default_step(stop - start), STEP_FROM_RULE)
+    };
     check_experiment(
         start,
         stop,
@@ -80,8 +85,15 @@ pub(super) fn experiment(
         &origin(options.stop_time.is_some(), "--stop-time"),
         &origin(options.step.is_some(), "--step"),
     )?;
-    Ok((start, stop, step))
+    Ok((start, stop, step, step_from))
 }
+
+/// Where the step came from ([`RunSummary::step_from`](super::RunSummary::step_from)): the
+/// command line.
+pub const STEP_FROM_OPTION: &str = "--step";
+/// ... or fmpy's rule (`default_step`), when neither the command, the SSD nor an FMU gives one.
+pub const STEP_FROM_RULE: &str =
+    "fmpy's rule: no step from --step, the SSD or the FMUs, so a round one of 500 to 1000 steps";
 
 /// The communication step when neither the command, the SSD nor any FMU gives one: fmpy's
 /// rule (`fmpy.util.auto_interval`), a power of ten times 1, 2, 4 or 5 (or their fifths to
