@@ -329,13 +329,34 @@ impl Parameters {
         }
     }
 
+    /// The ankle drive of the parameters (the actuator block and its motor).
+    pub fn actuator(&self) -> Actuator {
+        let (a, m) = (&self.actuator, &self.actuator.motor);
+        Actuator {
+            time_constant: a.actuator_time_constant,
+            torque_limit: a.actuator_torque_limit,
+            viscous_friction: a.actuator_viscous_friction,
+            coulomb_friction: a.actuator_coulomb_friction,
+            friction_velocity: a.actuator_friction_velocity,
+            reflected_inertia: a.reflected_inertia,
+            motor: DcMotor {
+                torque_constant: m.motor_torque_constant,
+                resistance: m.motor_resistance,
+                bus_voltage: m.bus_voltage,
+                current_limit: m.motor_current_limit,
+                ratio: m.transmission_ratio,
+                rotor_inertia: m.rotor_inertia,
+            },
+        }
+    }
+
     /// The physics of the parameters: the one place that builds the physics structs and the
     /// derived constants from the blocks.
     pub(crate) fn physics(&self, start_time: f64) -> Physics {
         let overrides = self.segment_overrides();
         let leg_with =
             |offset: f64| leg_geometry(self.body_mass, self.body_height, offset, overrides);
-        let (a, m, s) = (&self.actuator, &self.actuator.motor, &self.stops);
+        let s = &self.stops;
         let stops = RangeOfMotion {
             lower: s.ankle_plantarflexion_limit,
             upper: s.ankle_dorsiflexion_limit,
@@ -345,22 +366,7 @@ impl Parameters {
         let mut physics = Physics {
             rig: self.rig,
             leg: leg_with(0.0),
-            actuator: Actuator {
-                time_constant: a.actuator_time_constant,
-                torque_limit: a.actuator_torque_limit,
-                viscous_friction: a.actuator_viscous_friction,
-                coulomb_friction: a.actuator_coulomb_friction,
-                friction_velocity: a.actuator_friction_velocity,
-                reflected_inertia: a.reflected_inertia,
-                motor: DcMotor {
-                    torque_constant: m.motor_torque_constant,
-                    resistance: m.motor_resistance,
-                    bus_voltage: m.bus_voltage,
-                    current_limit: m.motor_current_limit,
-                    ratio: m.transmission_ratio,
-                    rotor_inertia: m.rotor_inertia,
-                },
-            },
+            actuator: self.actuator(),
             stops,
             knee_stops: RangeOfMotion {
                 lower: self.knee_range.knee_extension_limit,

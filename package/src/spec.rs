@@ -164,11 +164,12 @@ pub fn package_fmus(
             .map(|spec| {
                 let fmu = out.join(format!("{}.fmu", spec.model_identifier));
                 let (release, libraries) = (&release, &libraries);
+                let target = fmu.clone();
                 let handle = scope.spawn(move || {
                     spec.contents(version, release, platforms, libraries)
-                        .and_then(|contents| write_fmu(contents, &fmu))
+                        .and_then(|contents| write_fmu(contents, &target))
                 });
-                (handle, out.join(format!("{}.fmu", spec.model_identifier)))
+                (handle, fmu)
             })
             .collect();
         written

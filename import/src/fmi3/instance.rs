@@ -207,6 +207,7 @@ impl Instance {
         })
     }
 
+    /// `get` for scalars: one value per value reference.
     fn get_raw<T>(
         &mut self,
         function: &'static str,
@@ -216,19 +217,10 @@ impl Instance {
     ) -> Result<(), CallError> {
         self.ensure_alive(function)?;
         self.check_lengths(function, vrs.len(), values.len())?;
-        // SAFETY: both buffers have `vrs.len()` elements of the C type of `get` (scalars).
-        let raw = unsafe {
-            get(
-                self.raw.as_ptr(),
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-                values.len(),
-            )
-        };
-        self.check(function, raw).map(|_| ())
+        self.call_get(function, get, vrs, values)
     }
 
+    /// `set` for scalars: one value per value reference.
     fn set_raw<T>(
         &mut self,
         function: &'static str,
@@ -238,17 +230,7 @@ impl Instance {
     ) -> Result<(), CallError> {
         self.ensure_alive(function)?;
         self.check_lengths(function, vrs.len(), values.len())?;
-        // SAFETY: both buffers have `vrs.len()` elements of the C type of `set` (scalars).
-        let raw = unsafe {
-            set(
-                self.raw.as_ptr(),
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        };
-        self.check(function, raw).map(|_| ())
+        self.call_set(function, set, vrs, values)
     }
 
     /// `get` for `vrs` into all of `values` (FMI 3.0: an array variable has several values
@@ -261,6 +243,29 @@ impl Instance {
         values: &mut [T],
     ) -> Result<(), CallError> {
         let get = self.optional_function(function, get)?;
+        self.call_get(function, get, vrs, values)
+    }
+
+    /// `set` of all of `values` for `vrs` (as [`Instance::get_elements`]).
+    fn set_elements<T>(
+        &mut self,
+        function: &'static str,
+        set: Option<SetFn<T>>,
+        vrs: &[u32],
+        values: &[T],
+    ) -> Result<(), CallError> {
+        let set = self.optional_function(function, set)?;
+        self.call_set(function, set, vrs, values)
+    }
+
+    /// The call of [`Instance::get_raw`] and [`Instance::get_elements`], on a live instance.
+    fn call_get<T>(
+        &mut self,
+        function: &'static str,
+        get: GetFn<T>,
+        vrs: &[u32],
+        values: &mut [T],
+    ) -> Result<(), CallError> {
         // SAFETY: `vrs` and `values` are valid for their lengths, passed as nvr and nValues;
         // the FMU writes at most nValues values of the C type of `get`.
         let raw = unsafe {
@@ -275,15 +280,14 @@ impl Instance {
         self.check(function, raw).map(|_| ())
     }
 
-    /// `set` of all of `values` for `vrs` (as [`Instance::get_elements`]).
-    fn set_elements<T>(
+    /// The call of [`Instance::set_raw`] and [`Instance::set_elements`], on a live instance.
+    fn call_set<T>(
         &mut self,
         function: &'static str,
-        set: Option<SetFn<T>>,
+        set: SetFn<T>,
         vrs: &[u32],
         values: &[T],
     ) -> Result<(), CallError> {
-        let set = self.optional_function(function, set)?;
         // SAFETY: `vrs` and `values` are valid for their lengths, passed as nvr and nValues.
         let raw = unsafe {
             set(

@@ -79,37 +79,14 @@ impl Analysis {
             group: report::normative_group(&options.params),
             body_mass: BODY_MASS,
         });
-        let foot_off = |summaries: &Summaries, set: &str| {
-            summaries
-                .get(set)
-                .and_then(|s| s.plant_report.as_ref())
-                .and_then(|r| r.foot_off_percent)
-        };
-        let series: Vec<plot::Series> = self
-            .cycles
-            .iter()
-            .map(|(set, cycle)| plot::Series {
-                set,
-                cycle,
-                foot_off: foot_off(&self.summaries, set),
-            })
-            .collect();
         let exposure = (!self.adapted.is_empty()).then_some("first exposure");
-        plot::gait_cycle_png(&written.gait_cycle_png, exposure, &series, normative)?;
+        let first = gait_series(&self.cycles, &self.summaries);
+        plot::gait_cycle_png(&written.gait_cycle_png, exposure, &first, normative)?;
         if !self.adapted_cycles.is_empty() {
-            let series: Vec<plot::Series> = self
-                .adapted_cycles
-                .iter()
-                .map(|(set, cycle)| plot::Series {
-                    set,
-                    cycle,
-                    foot_off: foot_off(&self.adapted, set),
-                })
-                .collect();
             plot::gait_cycle_png(
                 &options.out.join("gait_cycle_adapted.png"),
                 Some("adapted"),
-                &series,
+                &gait_series(&self.adapted_cycles, &self.adapted),
                 normative,
             )?;
         }
@@ -145,6 +122,25 @@ impl Analysis {
         names.extend(&adapted);
         names.into_iter().cloned().collect()
     }
+}
+
+/// Each set's cycle for the gait-cycle figure, with the foot-off its summary's report on the
+/// plant found.
+fn gait_series<'a>(
+    cycles: &'a BTreeMap<String, GaitCycle>,
+    summaries: &Summaries,
+) -> Vec<plot::Series<'a>> {
+    cycles
+        .iter()
+        .map(|(set, cycle)| plot::Series {
+            set,
+            cycle,
+            foot_off: summaries
+                .get(set)
+                .and_then(|s| s.plant_report.as_ref())
+                .and_then(|r| r.foot_off_percent),
+        })
+        .collect()
 }
 
 /// The files [`Analysis::write`] wrote.

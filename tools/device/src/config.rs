@@ -524,16 +524,7 @@ impl Settings {
                 self.max_catch_up
             );
         }
-        let capacity = crate::logger::MIN_LOG_CAPACITY..=crate::logger::MAX_LOG_CAPACITY;
-        if !capacity.contains(&self.log_capacity) {
-            bail!(
-                "--log-capacity {}: expected {} to {} records (at most about 470 MB, 70 minutes \
-                 at 1 kHz)",
-                self.log_capacity,
-                capacity.start(),
-                capacity.end()
-            );
-        }
+        crate::logger::check_capacity(self.log_capacity)?;
         self.paths().check()
     }
 

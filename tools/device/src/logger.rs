@@ -94,17 +94,25 @@ pub const MAX_LOG_CAPACITY: usize = 1 << 22;
 /// whenever the writer thread is scheduled late by one period.
 pub const MIN_LOG_CAPACITY: usize = 16;
 
+/// Refuses a `--log-capacity` outside [`MIN_LOG_CAPACITY`]..=[`MAX_LOG_CAPACITY`], before
+/// anything is allocated.
+pub fn check_capacity(capacity: usize) -> Result<()> {
+    if !(MIN_LOG_CAPACITY..=MAX_LOG_CAPACITY).contains(&capacity) {
+        bail!(
+            "--log-capacity {capacity}: expected {MIN_LOG_CAPACITY} to {MAX_LOG_CAPACITY} \
+             records (at most about 470 MB, 70 minutes at 1 kHz)"
+        );
+    }
+    Ok(())
+}
+
 /// Starts the writer thread: CSV rows into `path` (if any), faults to stderr. `capacity`
 /// records are preallocated. The log goes through the output rule
 /// (`legsim_cosim::output::AtomicOutput`): a temporary file beside `path`, renamed to it when
 /// the run ends (an existing log is replaced only then), or written through to a device or
 /// FIFO.
 pub fn start(path: Option<&Path>, capacity: usize) -> Result<(LogProducer, LogWriter)> {
-    if !(MIN_LOG_CAPACITY..=MAX_LOG_CAPACITY).contains(&capacity) {
-        bail!(
-            "--log-capacity {capacity}: expected {MIN_LOG_CAPACITY} to {MAX_LOG_CAPACITY} records"
-        );
-    }
+    check_capacity(capacity)?;
     let output = path.map(AtomicOutput::create).transpose()?;
     let (records, mut record_rx) = if output.is_some() {
         let (tx, rx) = rtrb::RingBuffer::new(capacity);

@@ -62,25 +62,9 @@ impl ResultsTorque {
 /// published"); a results CSV does not record the run's value, so a run with another
 /// `plant.reflected_inertia` or `plant.rotor_inertia` needs `--reflected-inertia`.
 pub fn plant_reflected_inertia() -> f64 {
-    let a = prosthesis_plant::parameters::Parameters::DEFAULT.actuator;
-    let m = a.motor;
-    prosthesis_plant::actuator::Actuator {
-        time_constant: a.actuator_time_constant,
-        torque_limit: a.actuator_torque_limit,
-        viscous_friction: a.actuator_viscous_friction,
-        coulomb_friction: a.actuator_coulomb_friction,
-        friction_velocity: a.actuator_friction_velocity,
-        reflected_inertia: a.reflected_inertia,
-        motor: prosthesis_plant::drive::DcMotor {
-            torque_constant: m.motor_torque_constant,
-            resistance: m.motor_resistance,
-            bus_voltage: m.bus_voltage,
-            current_limit: m.motor_current_limit,
-            ratio: m.transmission_ratio,
-            rotor_inertia: m.rotor_inertia,
-        },
-    }
-    .reflected_inertia()
+    prosthesis_plant::parameters::Parameters::DEFAULT
+        .actuator()
+        .reflected_inertia()
 }
 
 /// How to read a data file.
