@@ -5,6 +5,8 @@
 //! the same code can run on an embedded target. (`LawParameters` also carries its FMI
 //! declaration, `LawParameters::declared`, which the law's functions never call.)
 
+use std::f64::consts::FRAC_PI_2;
+
 use serde::{Deserialize, Serialize};
 
 /// Coefficients per polynomial: `k[i]` multiplies `s^i`, `i = 0..=8`.
@@ -16,15 +18,25 @@ legsim_model::parameters! {
     /// Everything the law needs besides the phase and the measured joint state.
     /// `SET_B_TUNED`, the defaults, is the paper's tuned Set B (Tables I, III, IV and Section
     /// III-B), coefficients reordered from the paper's highest-power-first tables to power
-    /// index. Each scalar states its FMI declaration here too; the arrays are declared element
-    /// by element in [`crate::variables`] (FMI 2.0 has no arrays).
+    /// index. Each field states its FMI declaration here too; an array declares one variable
+    /// per element, `k[0]` .. `k[8]` (FMI 2.0 has no arrays).
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct LawParameters: SET_B_TUNED {
-        /// Stance stiffness polynomial, indexed by power.
+        /// Stance stiffness polynomial, indexed by power (`K(s) = sum k[i] s^i`, so each
+        /// coefficient is in N.m/rad: `s` is dimensionless).
         pub k: [f64; N_COEFFICIENTS] =
-            [0.32, 199.97, -3424.51, 17340.71, -19977.92, 0.0, 0.0, 0.0, 0.0],
-        /// Stance damping polynomial, indexed by power.
-        pub d: [f64; N_COEFFICIENTS] = [0.12, 31.21, -158.46, 261.35, -140.21, 0.0, 0.0, 0.0, 0.0],
+            [0.32, 199.97, -3424.51, 17340.71, -19977.92, 0.0, 0.0, 0.0, 0.0] => 11.., Tunable
+            .description("stance stiffness polynomial coefficient of s^{i} (used for s < stance_end; k[0] is also the swing value)")
+            .unit("N.m/rad")
+            .min(-COEFFICIENT_LIMIT)
+            .max(COEFFICIENT_LIMIT),
+        /// Stance damping polynomial, indexed by power (each coefficient in N.m.s/rad).
+        pub d: [f64; N_COEFFICIENTS] =
+            [0.12, 31.21, -158.46, 261.35, -140.21, 0.0, 0.0, 0.0, 0.0] => 20.., Tunable
+            .description("stance damping polynomial coefficient of s^{i} (used for s < stance_end; d[0] is also the swing value)")
+            .unit("N.m.s/rad")
+            .min(-COEFFICIENT_LIMIT)
+            .max(COEFFICIENT_LIMIT),
         /// Gait fraction where stance (the polynomials) ends and the swing constants `k[0]`, `d[0]`
         /// take over.
         pub stance_end: f64 = 0.63 => 29, Tunable
@@ -33,11 +45,22 @@ legsim_model::parameters! {
             .max(1.0)
             .above(0.0),
         /// Number of equilibrium sections in use, 1..=4.
-        pub n_sections: usize = 3,
+        pub n_sections: usize = 3 => 34, Tunable
+            .description("number of equilibrium sections, 1..4; section j ends at section_end[j], the last one at 1")
+            .min(1.0)
+            .max(MAX_SECTIONS as f64),
         /// End of section `j` for `j < n_sections - 1`; later entries are unused.
-        pub section_end: [f64; MAX_SECTIONS - 1] = [0.40, 0.63, 1.0],
+        pub section_end: [f64; MAX_SECTIONS - 1] = [0.40, 0.63, 1.0] => 35.., Tunable
+            .description("end of equilibrium section {i} as a gait fraction, in (0, 1]; used only if {i} < n_sections - 1, then < 1 and increasing")
+            .min(0.0)
+            .max(1.0)
+            .above(0.0),
         /// Equilibrium angle of section `j` (rad); entries `>= n_sections` are unused.
-        pub theta_eq: [f64; MAX_SECTIONS] = [-0.1745, -0.2617, 0.0, 0.0],
+        pub theta_eq: [f64; MAX_SECTIONS] = [-0.1745, -0.2617, 0.0, 0.0] => 38.., Tunable
+            .description("equilibrium angle of section {i} (dorsiflexion positive); used only if {i} < n_sections")
+            .unit("rad")
+            .min(-FRAC_PI_2)
+            .max(FRAC_PI_2),
         /// Stiffness scale: `K = max(alpha P_k + gamma, 0)`.
         pub alpha: f64 = 0.5 => 30, Tunable
             .description("stiffness scale: K = max(alpha P_k + gamma, 0), >= 0")
@@ -82,6 +105,35 @@ pub const COEFFICIENT_LIMIT: f64 = 1e7;
 pub const SCALE_LIMIT: f64 = 1e3;
 /// Bound of `|gamma|`.
 pub const GAMMA_LIMIT: f64 = 1e5;
+
+impl LawParameters {
+    /// The ends of the sections in use (the first `n_sections - 1`) must rise strictly and
+    /// stay below 1, the end of the last section: a rule over several variables, checked
+    /// after every set of parameters. Unused entries are not checked, so they may hold
+    /// anything in range (1.0 by default). Section ends need not relate to `stance_end`: the
+    /// equilibria and the impedance curves are sectioned independently (the paper's ends
+    /// equal it, 0.63; Sup et al. also section the swing phase).
+    pub fn check_section_ends(&self) -> Result<(), String> {
+        let active = &self.section_end[..self.n_sections.clamp(1, MAX_SECTIONS) - 1];
+        let mut previous = 0.0;
+        for (j, &end) in active.iter().enumerate() {
+            if end <= previous {
+                return Err(format!(
+                    "section_end[{j}] = {end} must be greater than the previous section end {previous}"
+                ));
+            }
+            if end >= 1.0 {
+                return Err(format!(
+                    "section_end[{j}] = {end} must be < 1 with n_sections = {} (the last section \
+                     ends at 1)",
+                    self.n_sections
+                ));
+            }
+            previous = end;
+        }
+        Ok(())
+    }
+}
 
 impl Default for LawParameters {
     fn default() -> Self {

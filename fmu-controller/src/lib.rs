@@ -3,7 +3,8 @@
 //! - [`law`]: `tau = K(s) (theta - theta_eq(s)) + D(s) theta_dot`, tuned, clamped, saturated.
 //! - [`phase`]: the time-based phase and heel-strike detection.
 //! - [`state_phase`]: the state-based phase from the thigh angle's phase portrait (option).
-//! - [`Controller`]: the [`legsim_model::Model`] (the model core) (its declaration is [`variables::INFO`]).
+//! - [`Controller`]: the controller's state and evaluation; [`model`]: its
+//!   [`legsim_model::Model`] callbacks, [`variables`]: its declaration ([`variables::INFO`]).
 //! - [`paper`]: the paper's eight parameter sets keyed by FMU variable names.
 //!
 //! See the crate README for the equations, the phase rules and the parameter table.
@@ -12,6 +13,7 @@
 pub mod controller;
 pub mod doc;
 pub mod law;
+pub mod model;
 pub mod paper;
 pub mod phase;
 pub mod releases;

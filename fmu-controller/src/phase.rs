@@ -51,6 +51,26 @@ legsim_model::parameters! {
 }
 
 impl PhaseParameters {
+    /// The detector's rules over several variables, checked after every set of parameters:
+    /// the re-arm level lies above 0 N only if the hysteresis is below the threshold, and
+    /// the refractory time must end within a stride.
+    pub fn check_detector(&self) -> Result<(), String> {
+        if self.heel_strike_hysteresis >= self.heel_strike_threshold {
+            return Err(format!(
+                "heel_strike_hysteresis = {} must be < heel_strike_threshold = {} (else the \
+                 detector never re-arms)",
+                self.heel_strike_hysteresis, self.heel_strike_threshold
+            ));
+        }
+        if self.refractory_time >= self.stride_period {
+            return Err(format!(
+                "refractory_time = {} s must be < stride_period = {} s",
+                self.refractory_time, self.stride_period
+            ));
+        }
+        Ok(())
+    }
+
     fn rearm_level(&self) -> f64 {
         self.heel_strike_threshold - self.heel_strike_hysteresis
     }

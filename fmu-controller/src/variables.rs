@@ -2,23 +2,23 @@
 //! value, getter and setter (the model core checks the declared range before a setter runs).
 //! Value reference = index into `INFO.variables`.
 
-use std::f64::consts::FRAC_PI_2;
 use std::sync::LazyLock;
 
 use legsim_model::{
     Causality::{Input, Output, Parameter},
     DefaultExperiment, HasParameters, ModelInfo,
-    Variability::{Continuous, Discrete, Fixed, Tunable},
+    Variability::{Continuous, Discrete, Fixed},
     Variable, in_value_reference_order, placed_from,
 };
 
 use crate::controller::{Controller, PhaseMode};
 use crate::doc::DOCUMENTATION_HTML;
-use crate::law::{COEFFICIENT_LIMIT, LawParameters, MAX_SECTIONS};
+use crate::law::LawParameters;
 use crate::phase::PhaseParameters;
 use crate::state_phase::{ThighPhaseParameters, WINTER_THIGH_AT_STRIKE};
 
-/// Value references of the inputs and outputs (the order of [`INFO`]).
+/// Value references of the inputs and outputs and of the variables declared here (the order
+/// of [`INFO`]), for the code that addresses them.
 pub mod vr {
     pub const ANKLE_ANGLE: u32 = 0;
     pub const ANKLE_VELOCITY: u32 = 1;
@@ -31,17 +31,10 @@ pub mod vr {
     pub const MISSED_STRIKES: u32 = 8;
     pub const CLAMPING_ACTIVE: u32 = 9;
     pub const TORQUE_SATURATED: u32 = 10;
-    /// The first stiffness and damping coefficients, `k[0]` and `d[0]`.
-    pub const K0: u32 = 11;
-    pub const D0: u32 = 20;
-    pub const N_SECTIONS: u32 = 34;
-    /// Beyond the paper, after the paper's parameters.
-    pub const EQ_BLEND: u32 = 47;
+    /// Beyond the paper, after the paper's parameters (the parameter blocks' entries state
+    /// their own references: `k[0]` at 11, `eq_blend` at 47, `thigh_center` at 50, ...).
     pub const PHASE_MODE: u32 = 48;
     pub const THIGH_ANGLE: u32 = 49;
-    pub const THIGH_CENTER: u32 = 50;
-    pub const THIGH_AMPLITUDE: u32 = 51;
-    pub const THIGH_MEAN: u32 = 52;
 
     /// Whether `vr` is an input, as the declaration ([`super::INFO`]) says: an input appended
     /// there is one here (the ranges were kept by hand, and a new input would have had no
@@ -64,7 +57,6 @@ const ALL_INPUTS: &[&str] = &["ankle_angle", "ankle_velocity", "heel_force", "th
 /// The phase-driven outputs: heel_force through the heel strike, thigh_angle through the
 /// state-based phase (phase_mode = 1; with the default time-based phase it has no effect).
 const HEEL_FORCE_ONLY: &[&str] = &["heel_force", "thigh_angle"];
-const B: LawParameters = LawParameters::SET_B_TUNED;
 
 pub static INFO: LazyLock<ModelInfo<Controller>> = LazyLock::new(|| ModelInfo {
     model_identifier: "ImpedanceController",
@@ -99,16 +91,14 @@ pub static INFO: LazyLock<ModelInfo<Controller>> = LazyLock::new(|| ModelInfo {
 
 /// Every variable at its value reference. The paper's variables come first, in the paper's
 /// order; those beyond it (issue #9 on) are appended, so no earlier reference moves. The
-/// parameter blocks declare their scalars themselves (`LawParameters`, `PhaseParameters`,
-/// `ThighPhaseParameters`, each with its references); the rest is declared here.
+/// parameter blocks declare their fields themselves, arrays element by element
+/// (`LawParameters`, `PhaseParameters`, `ThighPhaseParameters`, each with its references);
+/// the inputs, the outputs and the state-based phase's mode and input are declared here.
 fn declaration() -> Vec<Variable<Controller>> {
     let mut v: Vec<(u32, Variable<Controller>)> = Vec::with_capacity(64);
     v.extend(placed_from(vr::ANKLE_ANGLE, inputs()));
     v.extend(placed_from(vr::ANKLE_TORQUE, outputs()));
-    v.extend(placed_from(vr::K0, stiffness_coefficients()));
-    v.extend(placed_from(vr::D0, damping_coefficients()));
     v.extend(LawParameters::declared());
-    v.extend(placed_from(vr::N_SECTIONS, equilibrium_parameters()));
     v.extend(PhaseParameters::declared());
     v.extend(placed_from(vr::PHASE_MODE, state_phase_variables()));
     v.extend(ThighPhaseParameters::declared());
@@ -262,185 +252,6 @@ fn outputs() -> [Variable<Controller>; 8] {
 
 fn bool_value(b: bool) -> f64 {
     if b { 1.0 } else { 0.0 }
-}
-
-/// A coefficient has the unit of what its polynomial makes (`K(s) = sum k[i] s^i` in N.m/rad,
-/// `D(s)` in N.m.s/rad; `s` is dimensionless).
-macro_rules! coefficient {
-    ($base:literal, $field:ident, $i:literal, $what:literal, $unit:literal) => {
-        Variable::real(
-            concat!($base, "[", $i, "]"),
-            Parameter,
-            Tunable,
-            |c: &Controller| c.law.$field[$i],
-        )
-        .description(concat!(
-            "stance ",
-            $what,
-            " polynomial coefficient of s^",
-            $i,
-            " (used for s < stance_end; ",
-            $base,
-            "[0] is also the swing value)"
-        ))
-        .start(B.$field[$i])
-        .unit($unit)
-        .min(-COEFFICIENT_LIMIT)
-        .max(COEFFICIENT_LIMIT)
-        .setter(|c, x| {
-            c.law.$field[$i] = x;
-            Ok(())
-        })
-    };
-}
-
-fn stiffness_coefficients() -> [Variable<Controller>; 9] {
-    [
-        coefficient!("k", k, 0, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 1, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 2, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 3, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 4, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 5, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 6, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 7, "stiffness", "N.m/rad"),
-        coefficient!("k", k, 8, "stiffness", "N.m/rad"),
-    ]
-}
-
-fn damping_coefficients() -> [Variable<Controller>; 9] {
-    [
-        coefficient!("d", d, 0, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 1, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 2, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 3, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 4, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 5, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 6, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 7, "damping", "N.m.s/rad"),
-        coefficient!("d", d, 8, "damping", "N.m.s/rad"),
-    ]
-}
-
-macro_rules! section_end {
-    ($i:literal) => {
-        Variable::real(
-            concat!("section_end[", $i, "]"),
-            Parameter,
-            Tunable,
-            |c: &Controller| c.law.section_end[$i],
-        )
-        .description(concat!(
-            "end of equilibrium section ",
-            $i,
-            " as a gait fraction, in (0, 1]; used only if ",
-            $i,
-            " < n_sections - 1, \
-             then < 1 and increasing"
-        ))
-        .min(0.0)
-        .max(1.0)
-        .above(0.0)
-        .start(B.section_end[$i])
-        .setter(|c, x| {
-            c.law.section_end[$i] = x;
-            Ok(())
-        })
-    };
-}
-
-macro_rules! theta_eq {
-    ($i:literal) => {
-        Variable::real(
-            concat!("theta_eq[", $i, "]"),
-            Parameter,
-            Tunable,
-            |c: &Controller| c.law.theta_eq[$i],
-        )
-        .description(concat!(
-            "equilibrium angle of section ",
-            $i,
-            " (dorsiflexion positive); used only if ",
-            $i,
-            " < n_sections"
-        ))
-        .unit("rad")
-        .min(-FRAC_PI_2)
-        .max(FRAC_PI_2)
-        .start(B.theta_eq[$i])
-        .setter(|c, x| {
-            c.law.theta_eq[$i] = x;
-            Ok(())
-        })
-    };
-}
-
-fn equilibrium_parameters() -> [Variable<Controller>; 8] {
-    [
-        Variable::integer("n_sections", Parameter, Tunable, |c: &Controller| {
-            c.law.n_sections as f64
-        })
-        .description("number of equilibrium sections, 1..4; section j ends at section_end[j], the last one at 1")
-        .min(1.0)
-        .max(MAX_SECTIONS as f64)
-        .start(B.n_sections as f64)
-        .setter(|c, x| {
-            c.law.n_sections = x as usize;
-            Ok(())
-        }),
-        section_end!(0),
-        section_end!(1),
-        section_end!(2),
-        theta_eq!(0),
-        theta_eq!(1),
-        theta_eq!(2),
-        theta_eq!(3),
-    ]
-}
-
-/// The rules that involve more than one variable (checked after every set of parameters).
-pub fn check_cross_rules(law: &LawParameters, phase: &PhaseParameters) -> Result<(), String> {
-    check_section_ends(law)?;
-    if phase.heel_strike_hysteresis >= phase.heel_strike_threshold {
-        return Err(format!(
-            "heel_strike_hysteresis = {} must be < heel_strike_threshold = {} (else the \
-             detector never re-arms)",
-            phase.heel_strike_hysteresis, phase.heel_strike_threshold
-        ));
-    }
-    if phase.refractory_time >= phase.stride_period {
-        return Err(format!(
-            "refractory_time = {} s must be < stride_period = {} s",
-            phase.refractory_time, phase.stride_period
-        ));
-    }
-    Ok(())
-}
-
-/// The ends of the sections in use (the first `n_sections - 1`) must rise strictly and stay
-/// below 1, the end of the last section. Unused entries are not checked, so they may hold
-/// anything in range (1.0 by default). Section ends need not relate to `stance_end`: the
-/// equilibria and the impedance curves are sectioned independently (the paper's ends equal
-/// it, 0.63; Sup et al. also section the swing phase).
-fn check_section_ends(law: &LawParameters) -> Result<(), String> {
-    let active = &law.section_end[..law.n_sections.clamp(1, MAX_SECTIONS) - 1];
-    let mut previous = 0.0;
-    for (j, &end) in active.iter().enumerate() {
-        if end <= previous {
-            return Err(format!(
-                "section_end[{j}] = {end} must be greater than the previous section end {previous}"
-            ));
-        }
-        if end >= 1.0 {
-            return Err(format!(
-                "section_end[{j}] = {end} must be < 1 with n_sections = {} (the last section \
-                 ends at 1)",
-                law.n_sections
-            ));
-        }
-        previous = end;
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -130,7 +130,8 @@ fn state_based_phase_and_blended_equilibria_do_not_allocate() {
     let mut c = Controller::new(None);
     paper_set("A_tuned").unwrap().apply_to(&mut c).unwrap();
     set(&mut c, vr::PHASE_MODE, 1.0);
-    set(&mut c, vr::EQ_BLEND, 0.05);
+    let eq_blend = Controller::info().value_reference("eq_blend").unwrap();
+    set(&mut c, eq_blend, 0.05);
     c.setup_experiment(0.0, None);
     let mut log = StackLogger::default();
     c.exit_initialization_mode(&mut log);

@@ -254,12 +254,8 @@ fn value_reference_constants_match_the_declaration() {
         (vr::MISSED_STRIKES, "missed_strikes"),
         (vr::CLAMPING_ACTIVE, "clamping_active"),
         (vr::TORQUE_SATURATED, "torque_saturated"),
-        (vr::EQ_BLEND, "eq_blend"),
         (vr::PHASE_MODE, "phase_mode"),
         (vr::THIGH_ANGLE, "thigh_angle"),
-        (vr::THIGH_CENTER, "thigh_center"),
-        (vr::THIGH_AMPLITUDE, "thigh_amplitude"),
-        (vr::THIGH_MEAN, "thigh_mean"),
     ] {
         assert_eq!(common::vr(name), constant, "{name}");
     }

@@ -5,6 +5,7 @@
 
 use std::sync::LazyLock;
 
+use legsim_model::field::{ElementAccess, element_accessors};
 use legsim_model::{
     Causality, DefaultExperiment, Getter, HasParameters, Logger, Model, ModelInfo, Setter, Status,
     Variability, Variable, in_value_reference_order, placed_from,
@@ -361,40 +362,37 @@ impl Plant {
     }
 }
 
-/// The neuromuscular subject's gain `I` ([`Gains::NAMES`]); the committed amputee gains until
-/// one is set.
-fn gain<const I: usize>(m: &Plant) -> f64 {
-    Gains::GET[I](
-        &m.params
-            .subject_gains
-            .unwrap_or_else(neuromuscular_subject::gains::amputee),
-    )
-}
+/// The neuromuscular subject's gains ([`Gains::NAMES`]), element by element: the committed
+/// amputee gains until one is set.
+struct SubjectGain;
 
-fn set_gain<const I: usize>(m: &mut Plant, x: f64) -> Result<(), String> {
-    let gains = m
-        .params
-        .subject_gains
-        .get_or_insert_with(neuromuscular_subject::gains::amputee);
-    Gains::SET[I](gains, x);
-    Ok(())
+impl ElementAccess<Plant> for SubjectGain {
+    fn get<const I: usize>(m: &Plant) -> f64 {
+        Gains::GET[I](
+            &m.params
+                .subject_gains
+                .unwrap_or_else(neuromuscular_subject::gains::amputee),
+        )
+    }
+
+    fn set<const I: usize>(m: &mut Plant, x: f64) -> Result<(), String> {
+        let gains = m
+            .params
+            .subject_gains
+            .get_or_insert_with(neuromuscular_subject::gains::amputee);
+        Gains::SET[I](gains, x);
+        Ok(())
+    }
 }
 
 /// The subject's gains as fixed parameters `gain_<name>` from value reference `first` on,
 /// their start values the committed amputee gains (subject/gains/amputee.json).
 fn gain_parameters(first: u32) -> Vec<(u32, Variable<Plant>)> {
-    macro_rules! each_gain {
-        ($($i:literal)*) => {
-            [$((gain::<$i> as Getter<Plant>, set_gain::<$i> as Setter<Plant>)),*]
-        };
-    }
-    let accessors =
-        each_gain!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27);
-    const _: () = assert!(neuromuscular_subject::reflex::COUNT == 28);
     let start = neuromuscular_subject::gains::amputee().values();
-    accessors
-        .into_iter()
-        .enumerate()
+    (0..)
+        .zip(element_accessors::<Plant, SubjectGain>(
+            neuromuscular_subject::reflex::COUNT,
+        ))
         .map(|(i, (get, set))| {
             let variable = Variable::real(
                 Gains::PARAMETER_NAMES[i],
@@ -433,8 +431,9 @@ fn output(
     }
 }
 
-/// A fixed Integer parameter, a code in `0..=max`. The Integer parameters are declared here,
-/// the Real ones in their blocks ([`crate::parameters`]; `parameters!` declares Reals only).
+/// A fixed Integer parameter, a code in `0..=max`. The codes are declared here, the other
+/// parameters in their blocks ([`crate::parameters`]): a code's setter maps it to an
+/// enumeration and refuses the others by name, which a generated field write cannot.
 fn code(
     name: &'static str,
     description: &'static str,

@@ -80,6 +80,7 @@
 
 #![warn(missing_docs)]
 
+pub mod field;
 pub mod info;
 pub mod interface;
 pub mod logger;

@@ -1,6 +1,9 @@
 //! A parameter block declared once: each field's type, default value and FMI declaration in
 //! one entry, so adding a tunable parameter to a model is one entry here (plus its doc line
 //! and the release registry; the modelDescription.xml and the documentation are generated).
+//! A field is a Real (`f64`), an Integer (`i32`, `u32`, `usize`), a Boolean (`bool`), or an
+//! array of one of them, which declares one variable per element (`k[0]` .. `k[8]` from one
+//! entry; FMI 2.0 has no arrays): [`crate::field`].
 //!
 //! [`parameters!`](macro@crate::parameters) defines a plain struct, its default as an associated
 //! constant, and `declared::<M>()`: the [`Variable`]s of the fields that carry a declaration,
@@ -23,6 +26,11 @@
 //!         /// Derivative gain (N.m.s/rad).
 //!         pub kd: f64 = 2.0 => 2, Fixed
 //!             .description("derivative gain").unit("N.m.s/rad").min(0.0).max(10.0),
+//!         /// Feed-forward torques (N.m), one variable per element from reference 3 on.
+//!         pub bias: [f64; 2] = [0.5, -0.5] => 3.., Tunable
+//!             .description("feed-forward torque {i}").unit("N.m").min(-10.0).max(10.0),
+//!         /// An Integer parameter.
+//!         pub order: usize = 2 => 5, Fixed .description("filter order").min(1.0).max(4.0),
 //!         /// Not an FMI variable: no declaration after the default.
 //!         pub strides: u32 = 0,
 //!     }
@@ -46,11 +54,19 @@
 //! assert_eq!(variables[1].name, "kp");
 //! assert_eq!(variables[1].start, Some(40.0));
 //!
+//! assert_eq!(variables[4].name, "bias[1]");
+//! assert_eq!(variables[4].description, "feed-forward torque 1");
+//! assert_eq!(variables[5].var_type, legsim_model::VarType::Integer);
+//!
 //! let mut joint = Joint { gains: Gains::DEFAULT, angle: 0.0 };
 //! let kp = &variables[1];
 //! assert!(kp.write(&mut joint, 0.0).unwrap_err().contains("must be > 0"));
 //! kp.write(&mut joint, 55.0).unwrap();
 //! assert_eq!(joint.gains.kp, 55.0);
+//! variables[4].write(&mut joint, 2.0).unwrap();
+//! assert_eq!(joint.gains.bias, [0.5, 2.0]);
+//! variables[5].write(&mut joint, 3.0).unwrap();
+//! assert_eq!(joint.gains.order, 3);
 //! ```
 
 use crate::Variable;
@@ -75,16 +91,20 @@ pub trait HasParameters<P> {
 ///         /// field doc
 ///         #[field attributes]
 ///         pub field: f64 = default => value_reference, Tunable|Fixed .builder(args)...,
+///         pub array: [f64; N] = default => first_reference.., Tunable|Fixed .builder(args)...,
 ///         pub plain: Type = default,
 ///     }
 /// }
 /// ```
 ///
 /// Generates the struct with its attributes and field documentation, `Name::DEFAULT_CONST`
-/// (every field at its default) and `Name::declared::<M>()`, the declared fields as Real
-/// parameters (the field name is the variable name, the default its start value, the setter a
-/// field write), refined by the [`Variable`] builder calls of the entry (`description`,
-/// `unit`, `min`, `max`, `above`). A declared field must be an `f64`. See the
+/// (every field at its default) and `Name::declared::<M>()`, the declared fields as
+/// parameters of their type ([`crate::field::FmiValue`]: `f64` Real, `i32`/`u32`/`usize`
+/// Integer, `bool` Boolean; the field name is the variable name, the default its start value,
+/// the setter a field write), refined by the [`Variable`] builder calls of the entry
+/// (`description`, `unit`, `min`, `max`, `above`). An array field `[T; N]` placed at
+/// `first..` declares `name[i]` at `first + i` for each element, each refined by the same
+/// calls, its description the entry's with `{i}` replaced by the index. See the
 /// [module documentation](mod@crate::parameters) for an example.
 #[macro_export]
 macro_rules! parameters {
@@ -94,6 +114,8 @@ macro_rules! parameters {
             $(
                 $(#[$fmeta:meta])*
                 $fvis:vis $field:ident : $ty:ty = $value:expr
+                // `$vr` is a `u32` for a scalar, a `first..` range for an array
+                // (`field::Placement`).
                 $( => $vr:expr, $variability:ident $( . $method:ident ( $($arg:expr),* ) )* )?
             ),* $(,)?
         }
@@ -116,21 +138,32 @@ macro_rules! parameters {
                 #[allow(unused_mut)]
                 let mut declared = ::std::vec::Vec::new();
                 $($(
-                    declared.push((
-                        $vr,
-                        $crate::Variable::real(
+                    declared.extend({
+                        /// This field's elements, read and written through the block.
+                        struct Access;
+                        impl<M: $crate::HasParameters<$name>> $crate::field::ElementAccess<M> for Access {
+                            fn get<const I: usize>(m: &M) -> f64 {
+                                let block = <M as $crate::HasParameters<$name>>::parameters(m);
+                                $crate::field::FmiValue::to_fmi($crate::field::Field::element(&block.$field, I))
+                            }
+                            fn set<const I: usize>(m: &mut M, x: f64) -> ::std::result::Result<(), ::std::string::String> {
+                                let block = <M as $crate::HasParameters<$name>>::parameters_mut(m);
+                                *$crate::field::Field::element_mut(&mut block.$field, I) =
+                                    $crate::field::FmiValue::from_fmi(x);
+                                Ok(())
+                            }
+                        }
+                        static TEXTS: ::std::sync::OnceLock<::std::vec::Vec<(&'static str, &'static str)>> =
+                            ::std::sync::OnceLock::new();
+                        $crate::field::declare::<M, $ty, _, Access>(
                             stringify!($field),
-                            $crate::Causality::Parameter,
+                            $vr,
                             $crate::Variability::$variability,
-                            |m: &M| <M as $crate::HasParameters<Self>>::parameters(m).$field,
+                            &Self::$default.$field,
+                            &TEXTS,
+                            |variable: $crate::Variable<M>| variable $( .$method($($arg),*) )*,
                         )
-                        .start(Self::$default.$field)
-                        .setter(|m: &mut M, x| {
-                            <M as $crate::HasParameters<Self>>::parameters_mut(m).$field = x;
-                            Ok(())
-                        })
-                        $( .$method($($arg),*) )*
-                    ));
+                    });
                 )?)*
                 declared
             }
@@ -204,6 +237,29 @@ mod tests {
     #[should_panic(expected = "value reference 0 of")]
     fn refuses_a_duplicate() {
         in_value_reference_order(vec![(0, var("a")), (0, var("b"))]);
+    }
+
+    crate::parameters! {
+        /// A block whose array is placed as a scalar (never read: the declaration is refused).
+        #[allow(dead_code)]
+        struct Misplaced: DEFAULT {
+            a: [f64; 2] = [0.0, 1.0] => 0, Tunable,
+        }
+    }
+
+    impl crate::HasParameters<Misplaced> for M {
+        fn parameters(&self) -> &Misplaced {
+            unreachable!("never read: the declaration is refused")
+        }
+        fn parameters_mut(&mut self) -> &mut Misplaced {
+            unreachable!("never written: the declaration is refused")
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "parameter a: an array is placed as `=> first..`")]
+    fn refuses_an_array_placed_as_a_scalar() {
+        Misplaced::declared::<M>();
     }
 
     #[test]
