@@ -120,10 +120,14 @@ impl Model for Controller {
         }
         let (d_angle, d_velocity) =
             law::torque_sensitivity(&self.outputs.impedance, &self.outputs.torque);
-        Some(match known {
-            vr::ANKLE_ANGLE => d_angle,
-            vr::ANKLE_VELOCITY => d_velocity,
-            _ => 0.0,
-        })
+        match known {
+            vr::ANKLE_ANGLE => Some(d_angle),
+            vr::ANKLE_VELOCITY => Some(d_velocity),
+            // The heel force acts only through the heel-strike event.
+            vr::HEEL_FORCE => Some(0.0),
+            // An input declared after these has no derivative until it is given one here:
+            // refused, never a silent 0.
+            _ => None,
+        }
     }
 }

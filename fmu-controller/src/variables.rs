@@ -53,6 +53,9 @@ pub mod vr {
     }
 }
 
+/// Every input, as the torque's dependencies (`Variable::depends_on` takes a static list; the
+/// test `every_input_is_a_dependency_of_the_torque` fails when an input is declared and not
+/// named here).
 const ALL_INPUTS: &[&str] = &["ankle_angle", "ankle_velocity", "heel_force", "thigh_angle"];
 /// The phase-driven outputs: heel_force through the heel strike, thigh_angle through the
 /// state-based phase (phase_mode = 1; with the default time-based phase it has no effect).
@@ -276,5 +279,16 @@ mod tests {
         for (r, name) in [(ANKLE_TORQUE, "ankle_torque"), (THIGH_ANGLE, "thigh_angle")] {
             assert_eq!(INFO.variables[r as usize].name, name);
         }
+    }
+
+    #[test]
+    fn every_input_is_a_dependency_of_the_torque() {
+        let declared: Vec<&str> = INFO
+            .variables
+            .iter()
+            .filter(|v| v.causality == legsim_model::Causality::Input)
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(declared, super::ALL_INPUTS);
     }
 }

@@ -97,24 +97,24 @@ legsim_model::parameters! {
     /// drive.
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct ActuatorParameters: DEFAULT {
-        #[serde(rename = "time_constant")]
-        pub actuator_time_constant: f64 = 1.0 / (2.0 * PI * 18.0) => 36, Fixed
+        pub time_constant: f64 = 1.0 / (2.0 * PI * 18.0) => 36, Fixed
+            .named("actuator_time_constant")
             .description("first-order torque lag, 1/(2 pi 18 Hz)")
             .unit("s").min(0.0).max(1.0),
-        #[serde(rename = "torque_limit")]
-        pub actuator_torque_limit: f64 = 150.0 => 37, Fixed
+        pub torque_limit: f64 = 150.0 => 37, Fixed
+            .named("actuator_torque_limit")
             .description("actuator peak torque (command saturation)")
             .unit("N.m").min(0.1).max(1000.0),
-        #[serde(rename = "viscous_friction")]
-        pub actuator_viscous_friction: f64 = 0.5 => 38, Fixed
+        pub viscous_friction: f64 = 0.5 => 38, Fixed
+            .named("actuator_viscous_friction")
             .description("viscous friction at the joint")
             .unit("N.m.s/rad").min(0.0).max(100.0),
-        #[serde(rename = "coulomb_friction")]
-        pub actuator_coulomb_friction: f64 = 2.6 => 39, Fixed
+        pub coulomb_friction: f64 = 2.6 => 39, Fixed
+            .named("actuator_coulomb_friction")
             .description("Coulomb friction at the joint (tanh-regularised)")
             .unit("N.m").min(0.0).max(100.0),
-        #[serde(rename = "friction_velocity")]
-        pub actuator_friction_velocity: f64 = 0.05 => 40, Fixed
+        pub friction_velocity: f64 = 0.05 => 40, Fixed
+            .named("actuator_friction_velocity")
             .description("regularisation speed of the Coulomb friction")
             .unit("rad/s").min(1e-4).max(10.0),
         pub reflected_inertia: f64 = 0.0 => 41, Fixed
@@ -131,23 +131,23 @@ legsim_model::parameters! {
     /// came with 0.3.0: their references follow every 0.2.0 variable.)
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct MotorParameters: DEFAULT {
-        #[serde(rename = "torque_constant")]
-        pub motor_torque_constant: f64 = 0.14 => 69, Fixed
+        pub torque_constant: f64 = 0.14 => 69, Fixed
+            .named("motor_torque_constant")
             .description("motor torque constant kt (= back-EMF constant); default: the Open-Source Leg's")
             .unit("N.m/A").min(1e-3).max(10.0),
-        #[serde(rename = "resistance")]
-        pub motor_resistance: f64 = 0.376 => 70, Fixed
+        pub resistance: f64 = 0.376 => 70, Fixed
+            .named("motor_resistance")
             .description("motor winding resistance")
             .unit("Ohm").min(1e-3).max(100.0),
         pub bus_voltage: f64 = 33.3 => 71, Fixed
             .description("supply voltage available to the motor: bounds the speed-torque envelope")
             .unit("V").min(1.0).max(1000.0),
-        #[serde(rename = "current_limit")]
-        pub motor_current_limit: f64 = 25.0 => 72, Fixed
+        pub current_limit: f64 = 25.0 => 72, Fixed
+            .named("motor_current_limit")
             .description("largest motor current the drive lets through")
             .unit("A").min(0.01).max(1000.0),
-        #[serde(rename = "ratio")]
-        pub transmission_ratio: f64 = 41.5 => 73, Fixed
+        pub ratio: f64 = 41.5 => 73, Fixed
+            .named("transmission_ratio")
             .description("motor speed over joint speed")
             .min(1.0).max(1000.0),
         pub rotor_inertia: f64 = 0.05 / (41.5 * 41.5) => 74, Fixed
@@ -161,20 +161,20 @@ legsim_model::parameters! {
     /// and damping.
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct StopParameters: DEFAULT {
-        #[serde(rename = "lower")]
-        pub ankle_plantarflexion_limit: f64 = -OSL_ANKLE_RANGE => 75, Fixed
+        pub lower: f64 = -OSL_ANKLE_RANGE => 75, Fixed
+            .named("ankle_plantarflexion_limit")
             .description("most plantarflexed ankle angle before the hard stop (negative)")
             .unit("rad").min(-1.5).max(0.0),
-        #[serde(rename = "upper")]
-        pub ankle_dorsiflexion_limit: f64 = OSL_ANKLE_RANGE => 76, Fixed
+        pub upper: f64 = OSL_ANKLE_RANGE => 76, Fixed
+            .named("ankle_dorsiflexion_limit")
             .description("most dorsiflexed ankle angle before the hard stop")
             .unit("rad").min(0.0).max(1.5),
-        #[serde(rename = "stiffness")]
-        pub stop_stiffness: f64 = 1e4 => 77, Fixed
+        pub stiffness: f64 = 1e4 => 77, Fixed
+            .named("stop_stiffness")
             .description("hard-stop stiffness past the range of motion")
             .unit("N.m/rad").min(0.0).max(1e6),
-        #[serde(rename = "damping")]
-        pub stop_damping: f64 = 1.0 => 78, Fixed
+        pub damping: f64 = 1.0 => 78, Fixed
+            .named("stop_damping")
             .description("hard-stop Hunt-Crossley damping (s/rad): relative torque increase per rad/s of penetration")
             .min(0.0).max(100.0),
     }
@@ -186,13 +186,13 @@ legsim_model::parameters! {
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct KneeRange: DEFAULT {
         /// Full extension: the extension stop.
-        #[serde(rename = "extension")]
-        pub knee_extension_limit: f64 = 0.0 => 88, Fixed
+        pub extension: f64 = 0.0 => 88, Fixed
+            .named("knee_extension_limit")
             .description("knee angle at full extension: the knee's extension stop (flexion positive); its stops use stop_stiffness and stop_damping")
             .unit("rad").min(-0.5).max(0.5),
         /// The flexion stop.
-        #[serde(rename = "flexion")]
-        pub knee_flexion_limit: f64 = OSL_KNEE_FLEXION => 89, Fixed
+        pub flexion: f64 = OSL_KNEE_FLEXION => 89, Fixed
+            .named("knee_flexion_limit")
             .description("knee angle of the knee's flexion stop")
             .unit("rad").min(0.5).max(3.0),
     }
@@ -202,20 +202,20 @@ legsim_model::parameters! {
     /// The foot-belt contact ([`ContactLaw`], gait2d's).
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct ContactParameters: DEFAULT {
-        #[serde(rename = "stiffness")]
-        pub contact_stiffness: f64 = 2.4e8 => 42, Fixed
+        pub stiffness: f64 = 2.4e8 => 42, Fixed
+            .named("contact_stiffness")
             .description("contact stiffness kc of gait2d's cubic law (N/m^3); default: a prosthetic hindfoot, 47.5 N/mm secant at body weight")
             .min(1e4).max(1e10),
-        #[serde(rename = "damping")]
-        pub contact_damping: f64 = 0.85 => 43, Fixed
+        pub damping: f64 = 0.85 => 43, Fixed
+            .named("contact_damping")
             .description("contact damping cc of gait2d's law (s/m)")
             .min(0.0).max(10.0),
-        #[serde(rename = "friction")]
-        pub friction_coefficient: f64 = 1.0 => 44, Fixed
+        pub friction: f64 = 1.0 => 44, Fixed
+            .named("friction_coefficient")
             .description("foot-belt friction coefficient mu")
             .min(0.0).max(5.0),
-        #[serde(rename = "slip_velocity")]
-        pub friction_velocity: f64 = 0.01 => 45, Fixed
+        pub slip_velocity: f64 = 0.01 => 45, Fixed
+            .named("friction_velocity")
             .description("gait2d friction regularisation speed vs")
             .unit("m/s").min(1e-4).max(1.0),
     }
@@ -225,16 +225,16 @@ legsim_model::parameters! {
     /// The knee's PD controller ([`KneeController`]).
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct KneeParameters: DEFAULT {
-        #[serde(rename = "stiffness")]
-        pub knee_stiffness: f64 = 1000.0 => 46, Fixed
+        pub stiffness: f64 = 1000.0 => 46, Fixed
+            .named("knee_stiffness")
             .description("knee controller proportional gain")
             .unit("N.m/rad").min(0.0).max(1e5),
-        #[serde(rename = "damping")]
-        pub knee_damping: f64 = 15.0 => 47, Fixed
+        pub damping: f64 = 15.0 => 47, Fixed
+            .named("knee_damping")
             .description("knee controller derivative gain")
             .unit("N.m.s/rad").min(0.0).max(1e3),
-        #[serde(rename = "torque_limit")]
-        pub knee_torque_limit: f64 = 150.0 => 48, Fixed
+        pub torque_limit: f64 = 150.0 => 48, Fixed
+            .named("knee_torque_limit")
             .description("knee controller torque limit")
             .unit("N.m").min(0.1).max(1000.0),
     }
@@ -244,16 +244,16 @@ legsim_model::parameters! {
     /// The intact leg's spring ([`IntactLeg`]).
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct IntactParameters: DEFAULT {
-        #[serde(rename = "stiffness")]
-        pub intact_stiffness: f64 = 19_000.0 => 49, Fixed
+        pub stiffness: f64 = 19_000.0 => 49, Fixed
+            .named("intact_stiffness")
             .description("intact leg spring stiffness (N/m), Geyer et al. 2006 range 10-20 kN/m")
             .min(0.0).max(1e6),
-        #[serde(rename = "damping")]
-        pub intact_damping: f64 = 1100.0 => 50, Fixed
+        pub damping: f64 = 1100.0 => 50, Fixed
+            .named("intact_damping")
             .description("intact leg spring damping (N.s/m)")
             .min(0.0).max(1e5),
-        #[serde(rename = "standing_share")]
-        pub intact_standing_share: f64 = 0.5 => 51, Fixed
+        pub standing_share: f64 = 0.5 => 51, Fixed
+            .named("intact_standing_share")
             .description("share of body weight on the intact leg in quiet standing (rig 1)")
             .min(0.0).max(1.0),
     }
@@ -263,12 +263,12 @@ legsim_model::parameters! {
     /// The series socket/pylon compliance ([`Socket`]).
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct SocketParameters: DEFAULT {
-        #[serde(rename = "stiffness")]
-        pub socket_stiffness: f64 = 100_000.0 => 52, Fixed
+        pub stiffness: f64 = 100_000.0 => 52, Fixed
+            .named("socket_stiffness")
             .description("series socket/pylon stiffness along the limb (N/m); 0 = rigid")
             .min(0.0).max(1e7),
-        #[serde(rename = "damping")]
-        pub socket_damping: f64 = 1000.0 => 53, Fixed
+        pub damping: f64 = 1000.0 => 53, Fixed
+            .named("socket_damping")
             .description("series socket/pylon damping (N.s/m)")
             .min(0.0).max(1e5),
     }
@@ -333,18 +333,18 @@ impl Parameters {
     pub fn actuator(&self) -> Actuator {
         let (a, m) = (&self.actuator, &self.actuator.motor);
         Actuator {
-            time_constant: a.actuator_time_constant,
-            torque_limit: a.actuator_torque_limit,
-            viscous_friction: a.actuator_viscous_friction,
-            coulomb_friction: a.actuator_coulomb_friction,
-            friction_velocity: a.actuator_friction_velocity,
+            time_constant: a.time_constant,
+            torque_limit: a.torque_limit,
+            viscous_friction: a.viscous_friction,
+            coulomb_friction: a.coulomb_friction,
+            friction_velocity: a.friction_velocity,
             reflected_inertia: a.reflected_inertia,
             motor: DcMotor {
-                torque_constant: m.motor_torque_constant,
-                resistance: m.motor_resistance,
+                torque_constant: m.torque_constant,
+                resistance: m.resistance,
                 bus_voltage: m.bus_voltage,
-                current_limit: m.motor_current_limit,
-                ratio: m.transmission_ratio,
+                current_limit: m.current_limit,
+                ratio: m.ratio,
                 rotor_inertia: m.rotor_inertia,
             },
         }
@@ -358,10 +358,10 @@ impl Parameters {
             |offset: f64| leg_geometry(self.body_mass, self.body_height, offset, overrides);
         let s = &self.stops;
         let stops = RangeOfMotion {
-            lower: s.ankle_plantarflexion_limit,
-            upper: s.ankle_dorsiflexion_limit,
-            stiffness: s.stop_stiffness,
-            damping: s.stop_damping,
+            lower: s.lower,
+            upper: s.upper,
+            stiffness: s.stiffness,
+            damping: s.damping,
         };
         let mut physics = Physics {
             rig: self.rig,
@@ -369,29 +369,29 @@ impl Parameters {
             actuator: self.actuator(),
             stops,
             knee_stops: RangeOfMotion {
-                lower: self.knee_range.knee_extension_limit,
-                upper: self.knee_range.knee_flexion_limit,
+                lower: self.knee_range.extension,
+                upper: self.knee_range.flexion,
                 ..stops
             },
             contact: ContactLaw {
-                stiffness: self.contact.contact_stiffness,
-                damping: self.contact.contact_damping,
-                friction: self.contact.friction_coefficient,
-                slip_velocity: self.contact.friction_velocity,
+                stiffness: self.contact.stiffness,
+                damping: self.contact.damping,
+                friction: self.contact.friction,
+                slip_velocity: self.contact.slip_velocity,
             },
             knee: KneeController {
-                stiffness: self.knee.knee_stiffness,
-                damping: self.knee.knee_damping,
-                torque_limit: self.knee.knee_torque_limit,
+                stiffness: self.knee.stiffness,
+                damping: self.knee.damping,
+                torque_limit: self.knee.torque_limit,
             },
             intact: IntactLeg {
-                stiffness: self.intact.intact_stiffness,
-                damping: self.intact.intact_damping,
-                standing_share: self.intact.intact_standing_share,
+                stiffness: self.intact.stiffness,
+                damping: self.intact.damping,
+                standing_share: self.intact.standing_share,
             },
             socket: Socket {
-                stiffness: self.socket.socket_stiffness,
-                damping: self.socket.socket_damping,
+                stiffness: self.socket.stiffness,
+                damping: self.socket.damping,
             },
             gait: GaitScaling {
                 stride_period: self.stride_period,
@@ -457,13 +457,13 @@ mod tests {
         let p: Parameters = serde_json::from_str(SAVED_BEFORE_THE_BLOCKS).unwrap();
         assert_eq!(p.belt_speed, 0.8);
         assert_eq!(p.body_mass, 75.0);
-        assert_eq!(p.actuator.actuator_time_constant, 0.01);
-        assert_eq!(p.actuator.motor.motor_resistance, 0.4);
-        assert_eq!(p.stops.stop_damping, 1.2);
-        assert_eq!(p.knee_range.knee_flexion_limit, 2.0);
-        assert_eq!(p.contact.contact_damping, 0.9);
-        assert_eq!(p.intact.intact_damping, 1000.0);
-        assert_eq!(p.socket.socket_stiffness, 90_000.0);
+        assert_eq!(p.actuator.time_constant, 0.01);
+        assert_eq!(p.actuator.motor.resistance, 0.4);
+        assert_eq!(p.stops.damping, 1.2);
+        assert_eq!(p.knee_range.flexion, 2.0);
+        assert_eq!(p.contact.damping, 0.9);
+        assert_eq!(p.intact.damping, 1000.0);
+        assert_eq!(p.socket.stiffness, 90_000.0);
         assert_eq!(p.variability.stride_time_cv, 0.04);
         assert_eq!(p.variability.heel_force_noise, 3.0);
         assert_eq!((p.variability.enabled, p.variability.seed), (true, 7));

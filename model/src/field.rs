@@ -164,10 +164,11 @@ pub fn element_accessors<M, A: ElementAccess<M>>(len: usize) -> Vec<(Getter<M>, 
 
 /// The variables of one declared field of a parameter block, each with its value reference:
 /// what [`parameters!`](macro@crate::parameters) calls for every entry with a declaration.
-/// Each is a parameter of the field's element type, its start value the default, its
-/// accessors `A`'s, refined by the entry's builder calls (`refine`); an array's elements are
-/// named `name[i]` and described by the entry's description with `{i}` replaced by the index
-/// (`texts` keeps them, made on the first call).
+/// Each is a parameter of the field's element type named after the field (or as the entry's
+/// `named` says), its start value the default, its accessors `A`'s, refined by the entry's
+/// builder calls (`refine`); an array's elements are named `name[i]` and described by the
+/// entry's description with `{i}` replaced by the index (`texts` keeps them, made on the
+/// first call).
 ///
 /// # Panics
 /// If the placement and the field disagree (`=> 11..` on a scalar, `=> 11` on an array) or
@@ -197,8 +198,12 @@ pub fn declare<M, F: Field, P: Placement, A: ElementAccess<M>>(
         return declared.collect();
     }
     let mut declared: Vec<_> = declared.collect();
-    let template = declared.first().map_or("", |(_, v)| v.description);
-    let texts = texts.get_or_init(|| element_texts(name, template, F::LEN));
+    // The entry's refinements hold for every element: its name (`named`) and description
+    // are the elements' templates.
+    let (base, template) = declared
+        .first()
+        .map_or((name, ""), |(_, v)| (v.name, v.description));
+    let texts = texts.get_or_init(|| element_texts(base, template, F::LEN));
     for ((_, variable), &(name, description)) in declared.iter_mut().zip(texts) {
         variable.name = name;
         variable.description = description;

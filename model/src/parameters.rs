@@ -102,7 +102,8 @@ pub trait HasParameters<P> {
 /// parameters of their type ([`crate::field::FmiValue`]: `f64` Real, `i32`/`u32`/`usize`
 /// Integer, `bool` Boolean; the field name is the variable name, the default its start value,
 /// the setter a field write), refined by the [`Variable`] builder calls of the entry
-/// (`description`, `unit`, `min`, `max`, `above`). An array field `[T; N]` placed at
+/// (`named`, `description`, `unit`, `min`, `max`, `above`): `.named("knee_stiffness")` gives
+/// a field that is short in its block (`knee.stiffness`) its full variable name. An array field `[T; N]` placed at
 /// `first..` declares `name[i]` at `first + i` for each element, each refined by the same
 /// calls, its description the entry's with `{i}` replaced by the index. See the
 /// [module documentation](mod@crate::parameters) for an example.

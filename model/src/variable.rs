@@ -311,6 +311,13 @@ impl<M> Variable<M> {
         self
     }
 
+    /// The variable's name when it is not the one it was made with: a
+    /// [`parameters!`](macro@crate::parameters) entry whose field is short in its block
+    /// (`knee.stiffness`) names its variable in full (`knee_stiffness`).
+    pub fn named(mut self, name: &'static str) -> Self {
+        self.name = name;
+        self
+    }
     /// The one-line description.
     pub fn description(mut self, d: &'static str) -> Self {
         self.description = d;
