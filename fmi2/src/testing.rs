@@ -11,7 +11,7 @@ thread_local! {
 
 /// A global allocator that forwards to the system allocator and counts, per thread, every
 /// allocation and reallocation. Install it in a test binary with
-/// `#[global_allocator] static A: fmi2::testing::CountingAllocator = fmi2::testing::CountingAllocator;`
+/// `#[global_allocator] static A: legsim_fmi2::testing::CountingAllocator = legsim_fmi2::testing::CountingAllocator;`
 /// and compare [`allocations`] before and after the code under test.
 pub struct CountingAllocator;
 

@@ -9,11 +9,11 @@ mod slave_support;
 
 use std::collections::HashMap;
 
-use fmi2::description::{
+use legsim_fmi2::description::{
     documentation_html, guid, interface_guid, model_description_xml, validate,
 };
-use fmi2::model::{Causality, Initial, VarType, Variability};
-use fmi2::{Model, Variable};
+use legsim_fmi2::model::{Causality, Initial, VarType, Variability};
+use legsim_fmi2::{Model, Variable};
 use quick_xml::Reader;
 use quick_xml::events::Event;
 use slave_support::{Lag, lag_info};
@@ -97,7 +97,7 @@ fn root_and_capabilities() {
     );
     assert_eq!(
         attr(root, "generationDateAndTime"),
-        Some(fmi2::description::RELEASE_DATE_AND_TIME)
+        Some(legsim_fmi2::description::RELEASE_DATE_AND_TIME)
     );
     let cs = &find(&elements, "fmiModelDescription", "CoSimulation")[0];
     for (key, value) in [

@@ -44,13 +44,14 @@ fn model_description_corpus() {
 /// > 0. The plant now refuses a step that needs more than 1e7 substeps with `fmi2Error`.
 #[test]
 fn plant_do_step_with_a_huge_step_returns_promptly() {
-    use fmi2::slave as s;
-    use fmi2::types::*;
+    use legsim_fmi2::slave as s;
+    use legsim_fmi2::types::*;
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         // A well-formed run: instantiate, initialize, then one step of 1e6 s.
         let guid =
-            std::ffi::CString::new(fmi2::description::guid::<prosthesis_plant::Plant>()).unwrap();
+            std::ffi::CString::new(legsim_fmi2::description::guid::<prosthesis_plant::Plant>())
+                .unwrap();
         let functions = fmi2CallbackFunctions {
             logger: None,
             allocateMemory: None,

@@ -8,15 +8,15 @@
 
 mod hardening_support;
 
-use fmi2::Model;
-use fmi2::types::fmi2Status::*;
-use fmi2::types::{fmi2False, fmi2True};
 use hardening_support::*;
 use impedance_controller::vr;
+use legsim_fmi2::Model;
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::{fmi2False, fmi2True};
 
 pub type Under = impedance_controller::Controller;
 
-fmi2::export_fmi2!(impedance_controller::Controller);
+legsim_fmi2::export_fmi2!(impedance_controller::Controller);
 
 /// Input `k` (ankle_angle, ankle_velocity, heel_force) of instance `i` at `t`: a gait-like
 /// signal with a per-instance amplitude and phase.

@@ -8,12 +8,12 @@
 
 mod hardening_support;
 
-use fmi2::types::fmi2Status::*;
 use hardening_support::*;
+use legsim_fmi2::types::fmi2Status::*;
 
 pub type Under = prosthesis_plant::Plant;
 
-fmi2::export_fmi2!(prosthesis_plant::Plant);
+legsim_fmi2::export_fmi2!(prosthesis_plant::Plant);
 
 /// The plant's one input (ankle_torque) for instance `i` at `t`.
 pub fn input_signal(i: usize, _k: usize, t: f64) -> f64 {

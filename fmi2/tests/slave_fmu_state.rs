@@ -6,8 +6,8 @@
 
 mod slave_support;
 
-use fmi2::types::fmi2Status::*;
-use fmi2::types::*;
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::*;
 use slave_support::*;
 
 fn get_state(c: fmi2Component, state: &mut fmi2FMUstate) -> fmi2Status {

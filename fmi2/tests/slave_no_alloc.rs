@@ -9,8 +9,8 @@ mod slave_support;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use fmi2::testing::{CountingAllocator, allocations};
-use fmi2::types::fmi2Status::*;
+use legsim_fmi2::testing::{CountingAllocator, allocations};
+use legsim_fmi2::types::fmi2Status::*;
 use slave_support::*;
 
 #[global_allocator]
@@ -19,12 +19,12 @@ static GLOBAL: CountingAllocator = CountingAllocator;
 /// Counts messages without allocating (the recording logger of the other tests would).
 /// Same fixed-argument trick as `slave_support::callbacks`, see there.
 unsafe extern "C" fn count_message(
-    env: fmi2::types::fmi2ComponentEnvironment,
-    _instance: fmi2::types::fmi2String,
+    env: legsim_fmi2::types::fmi2ComponentEnvironment,
+    _instance: legsim_fmi2::types::fmi2String,
     _status: std::ffi::c_int,
-    _category: fmi2::types::fmi2String,
-    _format: fmi2::types::fmi2String,
-    message: fmi2::types::fmi2String,
+    _category: legsim_fmi2::types::fmi2String,
+    _format: legsim_fmi2::types::fmi2String,
+    message: legsim_fmi2::types::fmi2String,
 ) {
     // SAFETY: env is the AtomicUsize of the test; message is NUL-terminated.
     unsafe {
@@ -50,7 +50,7 @@ fn set_step_get_do_not_allocate() {
     let c = unsafe {
         fmi2Instantiate(
             c"quiet".as_ptr(),
-            fmi2::types::fmi2Type::fmi2CoSimulation as std::ffi::c_int,
+            legsim_fmi2::types::fmi2Type::fmi2CoSimulation as std::ffi::c_int,
             guid.as_ptr(),
             std::ptr::null(),
             &functions,
@@ -66,7 +66,7 @@ fn set_step_get_do_not_allocate() {
         assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
         let cats = [c"logLag".as_ptr()];
         assert_eq!(
-            fmi2SetDebugLogging(c, fmi2::types::fmi2True, 1, cats.as_ptr()),
+            fmi2SetDebugLogging(c, legsim_fmi2::types::fmi2True, 1, cats.as_ptr()),
             fmi2OK
         );
     }

@@ -8,8 +8,8 @@ mod slave_support;
 
 use std::ffi::c_int;
 
-use fmi2::types::fmi2Status::*;
-use fmi2::types::*;
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::*;
 use slave_support::*;
 
 #[test]

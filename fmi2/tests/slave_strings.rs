@@ -8,12 +8,12 @@
 
 use std::ffi::{CStr, CString, c_int};
 
-use fmi2::testing::{LogRecorder, callbacks};
-use fmi2::types::fmi2Status::*;
-use fmi2::types::*;
+use legsim_fmi2::testing::{LogRecorder, callbacks};
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::*;
 use legsim_test_models::Strings;
 
-fmi2::export_fmi2!(Strings);
+legsim_fmi2::export_fmi2!(Strings);
 
 const PREFIX: u32 = 0;
 const BANNER: u32 = 1;
@@ -24,7 +24,7 @@ const U: u32 = 6;
 
 fn instantiate(recorder: &LogRecorder) -> fmi2Component {
     let functions = callbacks(recorder);
-    let guid = CString::new(fmi2::description::guid::<Strings>()).unwrap();
+    let guid = CString::new(legsim_fmi2::description::guid::<Strings>()).unwrap();
     // SAFETY: valid strings and callbacks that outlive the call (they are copied).
     let c = unsafe {
         fmi2Instantiate(

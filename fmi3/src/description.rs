@@ -289,7 +289,7 @@ fn dependencies<M>(info: &ModelInfo<M>, var: &Variable<M>) -> String {
 
 /// Value references of the knowns of Initialization Mode an initial unknown depends on,
 /// ascending: its direct inputs (as in `<Output>`) and every parameter with `initial="exact"`
-/// (a superset; the FMI 2.0 layer writes the same, see `fmi2::description`). Explicit, so that
+/// (a superset; the FMI 2.0 layer writes the same, see `legsim_fmi2::description`). Explicit, so that
 /// a master does not read "depends on every known" and find a loop between the FMUs.
 fn initial_dependencies<M>(info: &ModelInfo<M>, var: &Variable<M>) -> String {
     let mut vrs: Vec<u32> = var

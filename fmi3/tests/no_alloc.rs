@@ -6,8 +6,8 @@
 use std::ffi::CString;
 
 use fmi::fmi3::binding;
-use fmi2::testing::{CountingAllocator, allocations};
 use impedance_controller::Controller;
+use legsim_fmi2::testing::{CountingAllocator, allocations};
 use legsim_model::{Logger, Model, Status};
 
 #[global_allocator]

@@ -3,8 +3,8 @@
 mod common;
 
 use common::*;
-use fmi2::{Model, VecLogger};
 use impedance_controller::{Controller, vr};
+use legsim_fmi2::{Model, VecLogger};
 
 /// The torque after changing one input at the current point (on a copy).
 fn torque_with(c: &Controller, input: &str, value: f64) -> f64 {

@@ -3,9 +3,9 @@
 
 use std::fmt::{self, Write};
 
-use fmi2::testing::{CountingAllocator, allocations};
-use fmi2::{Logger, Model, Status};
 use impedance_controller::{Controller, paper_set};
+use legsim_fmi2::testing::{CountingAllocator, allocations};
+use legsim_fmi2::{Logger, Model, Status};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

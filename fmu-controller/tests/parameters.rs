@@ -5,8 +5,8 @@ mod common;
 use std::collections::HashSet;
 
 use common::*;
-use fmi2::{Causality, Model, VarType, Variability};
 use impedance_controller::{Controller, paper_set, vr};
+use legsim_fmi2::{Causality, Model, VarType, Variability};
 
 fn rejects(name: &str, value: f64) {
     let mut c = initialized();

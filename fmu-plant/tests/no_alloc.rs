@@ -2,7 +2,7 @@
 mod common;
 
 use common::Sim;
-use fmi2::testing::{CountingAllocator, allocations};
+use legsim_fmi2::testing::{CountingAllocator, allocations};
 
 // Counts per thread, so the harness's other threads (output capture) do not count.
 #[global_allocator]
@@ -22,10 +22,10 @@ fn walker_do_step_is_heap_free() {
 /// The neuromuscular amputee (subject = 2): body, units, delays and reflexes every substep.
 #[test]
 fn neuromuscular_subject_do_step_is_heap_free() {
-    use fmi2::Model;
+    use legsim_fmi2::Model;
     let mut sim = Sim::new(&[("subject", 2.0)]);
     sim.step(1e-3);
-    let mut log = fmi2::VecLogger::default();
+    let mut log = legsim_fmi2::VecLogger::default();
     let mut plant = sim.plant.clone();
     let before = allocations();
     let mut t = sim.time;
@@ -33,7 +33,7 @@ fn neuromuscular_subject_do_step_is_heap_free() {
         let h = if i % 3 == 0 { 7e-4 } else { 1e-3 };
         assert_eq!(
             plant.do_step(t, h, &mut log),
-            fmi2::Status::Ok,
+            legsim_fmi2::Status::Ok,
             "{:?}",
             log.messages
         );
@@ -45,17 +45,17 @@ fn neuromuscular_subject_do_step_is_heap_free() {
 }
 
 fn heap_free(overrides: &[(&str, f64)]) {
-    use fmi2::Model;
+    use legsim_fmi2::Model;
     let mut sim = Sim::new(overrides);
     sim.step(1e-3);
-    let mut log = fmi2::VecLogger::default();
+    let mut log = legsim_fmi2::VecLogger::default();
     let mut plant = sim.plant.clone();
     let before = allocations();
     let mut t = sim.time;
     for i in 0..1500 {
         // Vary the step size too: any h is split into substeps.
         let h = if i % 3 == 0 { 7e-4 } else { 1e-3 };
-        assert_eq!(plant.do_step(t, h, &mut log), fmi2::Status::Ok);
+        assert_eq!(plant.do_step(t, h, &mut log), legsim_fmi2::Status::Ok);
         t += h;
     }
     let copy = plant.clone();

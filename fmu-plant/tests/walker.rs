@@ -7,8 +7,8 @@
 mod common;
 
 use common::Sim;
-use fmi2::{Model, VecLogger};
 use impedance_controller::Controller;
+use legsim_fmi2::{Model, VecLogger};
 
 const H: f64 = 1e-3;
 const BW: f64 = 68.0 * 9.81;
@@ -302,7 +302,10 @@ fn closed_loop_changing(
     c.check_parameters().unwrap();
     let mut log = VecLogger::default();
     c.setup_experiment(0.0, None);
-    assert_ne!(c.exit_initialization_mode(&mut log), fmi2::Status::Error);
+    assert_ne!(
+        c.exit_initialization_mode(&mut log),
+        legsim_fmi2::Status::Error
+    );
     let n = (seconds / H).round() as usize;
     let mut rows = Vec::with_capacity(n);
     let mut t = 0.0;
@@ -319,12 +322,12 @@ fn closed_loop_changing(
         // What the FMI layer does after a set of the inputs, before fmi2DoStep.
         assert_ne!(
             c.calculate_values_inputs_only(&mut log),
-            fmi2::Status::Error
+            legsim_fmi2::Status::Error
         );
         plant.set("ankle_torque", torque);
         assert_ne!(
             c.do_step(t, H, &mut log),
-            fmi2::Status::Error,
+            legsim_fmi2::Status::Error,
             "{:?}",
             log.messages
         );
@@ -627,10 +630,10 @@ fn explore_walker() {
 #[ignore]
 fn print_interface_guid() {
     use prosthesis_plant::Plant;
-    println!("GUID {}", fmi2::description::guid::<Plant>());
+    println!("GUID {}", legsim_fmi2::description::guid::<Plant>());
     std::fs::write(
         "/tmp/ProsthesisPlant.xml",
-        fmi2::description::model_description_xml::<Plant>(),
+        legsim_fmi2::description::model_description_xml::<Plant>(),
     )
     .unwrap();
 }

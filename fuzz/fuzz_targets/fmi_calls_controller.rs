@@ -8,7 +8,7 @@
 
 use libfuzzer_sys::fuzz_target;
 
-fmi2::export_fmi2!(impedance_controller::Controller);
+legsim_fmi2::export_fmi2!(impedance_controller::Controller);
 
 fuzz_target!(|data: &[u8]| {
     // The exported symbols forward to the generic functions the driver calls.

@@ -1,8 +1,8 @@
 //! Targets `fmi_calls_controller` and `fmi_calls_plant`: a sequence of FMI 2.0 CS calls decoded
 //! from the fuzz bytes, on one in-process instance of model `M`, with a recording logger.
 //!
-//! Calls go to `fmi2::slave::<function>::<M>`, which is exactly what the symbols of
-//! `fmi2::export_fmi2!(M)` forward to (the fuzz binaries also export the model and check the
+//! Calls go to `legsim_fmi2::slave::<function>::<M>`, which is exactly what the symbols of
+//! `legsim_fmi2::export_fmi2!(M)` forward to (the fuzz binaries also export the model and check the
 //! symbols are there); calling the generic functions lets one test binary replay the corpora
 //! of both models. Every pointer passed is valid for the length passed, or null where the
 //! layer promises to refuse null (`nvr > 0`); FMU states passed are live ones of the same model.
@@ -13,10 +13,10 @@
 
 use std::ffi::{CStr, CString, c_int};
 
-use fmi2::slave as s;
-use fmi2::testing::LogRecorder;
-use fmi2::types::*;
-use fmi2::{Causality, Model, VarType};
+use legsim_fmi2::slave as s;
+use legsim_fmi2::testing::LogRecorder;
+use legsim_fmi2::types::*;
+use legsim_fmi2::{Causality, Model, VarType};
 
 /// Bytes consumed front to back; zeros once exhausted.
 pub struct Bytes<'a>(&'a [u8]);
@@ -82,7 +82,7 @@ fn recorder() -> LogRecorder {
 }
 
 fn callbacks(recorder: &LogRecorder, with_logger: bool) -> fmi2CallbackFunctions {
-    let mut functions = fmi2::testing::callbacks(recorder);
+    let mut functions = legsim_fmi2::testing::callbacks(recorder);
     if !with_logger {
         functions.logger = None;
     }
@@ -212,7 +212,7 @@ unsafe fn instantiate<M: Model>(b: &mut Bytes, rec: &LogRecorder, guid: &CStr) -
 pub fn run<M: Model>(data: &[u8]) {
     let mut b = Bytes(data);
     let rec = recorder();
-    let guid = CString::new(fmi2::description::guid::<M>()).unwrap();
+    let guid = CString::new(legsim_fmi2::description::guid::<M>()).unwrap();
     // SAFETY: see the module documentation; every call below keeps to the layer's contract.
     unsafe {
         let c = instantiate::<M>(&mut b, &rec, &guid);

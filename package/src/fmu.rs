@@ -31,7 +31,7 @@ impl FmiVersion {
     /// The generated `modelDescription.xml` of model `M` in this version.
     pub fn model_description<M: Model>(self, release: &Release<'_>) -> String {
         match self {
-            FmiVersion::Fmi2 => fmi2::description::model_description_xml_for::<M>(release),
+            FmiVersion::Fmi2 => legsim_fmi2::description::model_description_xml_for::<M>(release),
             FmiVersion::Fmi3 => legsim_fmi3::description::model_description_xml_for::<M>(release),
         }
     }

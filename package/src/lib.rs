@@ -1,7 +1,7 @@
 //! `legsim-package`: FMU packaging, next to the description generators it packs.
 //!
 //! An FMU is a zip archive ([`fmu::write_fmu`]): `modelDescription.xml` at its root, generated
-//! from the model's variable declarations by `fmi2::description` (FMI 2.0) or
+//! from the model's variable declarations by `legsim_fmi2::description` (FMI 2.0) or
 //! `legsim_fmi3::description` (FMI 3.0), the model's shared library for each platform as
 //! `binaries/<platform>/<modelIdentifier>.<so|dll|dylib>` (`linux64`, `win64`, `darwin64` for
 //! FMI 2.0, the platform tuples for FMI 3.0: [`platform::Platform`]) and its
@@ -26,8 +26,8 @@
 //!     model_identifier: "MyModel",
 //!     cargo_package: "my-model-fmu",
 //!     library: "my_model_fmu",
-//!     model_description: xml, // e.g. fmi2::description::model_description_xml_for::<MyModel>
-//!     documentation: html,    // e.g. fmi2::description::documentation_html_for::<MyModel>
+//!     model_description: xml, // e.g. legsim_fmi2::description::model_description_xml_for::<MyModel>
+//!     documentation: html,    // e.g. legsim_fmi2::description::documentation_html_for::<MyModel>
 //! };
 //! let platforms = [Platform::Linux64];
 //! let fmus = package_fmus(&[spec], FmiVersion::Fmi2, Build::HostPrebuilt, &platforms, "out".as_ref())?;

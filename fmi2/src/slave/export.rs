@@ -3,7 +3,7 @@
 /// Emits the 34 `fmi2*` functions of an FMI 2.0 Co-Simulation FMU for one model type.
 ///
 /// ```ignore
-/// fmi2::export_fmi2!(impedance_controller::Controller);
+/// legsim_fmi2::export_fmi2!(impedance_controller::Controller);
 /// ```
 ///
 /// Invoke it once per cdylib (or test binary), at module level: the functions are items of
@@ -104,7 +104,7 @@ macro_rules! export_fmi2 {
             fmi2GetStringStatus get_string_status $crate::types::fmi2String);
     };
     (@fn $model:ty, $name:ident => $target:ident($($arg:ident: $t:ty),*) -> $ret:ty) => {
-        #[doc = concat!("FMI 2.0 `", stringify!($name), "`, forwarded to `fmi2::slave::",
+        #[doc = concat!("FMI 2.0 `", stringify!($name), "`, forwarded to `legsim_fmi2::slave::",
             stringify!($target), "`.")]
         ///
         /// # Safety

@@ -3,9 +3,9 @@
 
 use std::ffi::c_int;
 
-use fmi2::types::fmi2Status::*;
-use fmi2::types::*;
-use fmi2::{Causality, Model, VarType, Variability};
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::*;
+use legsim_fmi2::{Causality, Model, VarType, Variability};
 
 use super::*;
 use crate::*;

@@ -2,9 +2,9 @@
 
 use std::sync::Barrier;
 
-use fmi2::types::fmi2Status::*;
-use fmi2::types::*;
-use fmi2::{Causality, VarType};
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::*;
+use legsim_fmi2::{Causality, VarType};
 
 use super::*;
 use crate::*;

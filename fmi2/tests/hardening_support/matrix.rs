@@ -5,9 +5,9 @@
 
 use std::ffi::{CStr, c_int};
 
-use fmi2::types::fmi2Status::*;
-use fmi2::types::*;
-use fmi2::{Causality, Model, VarType};
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::*;
+use legsim_fmi2::{Causality, Model, VarType};
 
 use super::*;
 use crate::*;

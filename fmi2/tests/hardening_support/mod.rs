@@ -1,9 +1,9 @@
 //! Shared body of the hardening tests of the real FMUs (`hardening_controller.rs`,
-//! `hardening_plant.rs`). Each test binary exports one model with `fmi2::export_fmi2!` and
+//! `hardening_plant.rs`). Each test binary exports one model with `legsim_fmi2::export_fmi2!` and
 //! names it `Under`; everything here calls the exported `crate::fmi2*` functions through the
 //! C ABI, exactly as a master does.
 //!
-//! The logger is `fmi2::testing`'s recording logger, which exists on x86-64 and AArch64 Linux
+//! The logger is `legsim_fmi2::testing`'s recording logger, which exists on x86-64 and AArch64 Linux
 //! only (see there why); the test files are restricted to those targets.
 #![allow(dead_code)]
 
@@ -14,9 +14,9 @@ pub mod matrix;
 
 use std::ffi::{CStr, CString, c_int};
 
-use fmi2::types::fmi2Status::*;
-use fmi2::types::*;
-use fmi2::{Causality, Model, VarType};
+use legsim_fmi2::types::fmi2Status::*;
+use legsim_fmi2::types::*;
+use legsim_fmi2::{Causality, Model, VarType};
 
 use crate::Under;
 use crate::{
@@ -27,10 +27,10 @@ use crate::{
 };
 
 #[allow(unused_imports)]
-pub use fmi2::testing::{LogRecord as Record, LogRecorder as Recorder, callbacks};
+pub use legsim_fmi2::testing::{LogRecord as Record, LogRecorder as Recorder, callbacks};
 
 pub fn guid() -> CString {
-    CString::new(fmi2::description::guid::<Under>()).unwrap()
+    CString::new(legsim_fmi2::description::guid::<Under>()).unwrap()
 }
 
 pub const CS: c_int = fmi2Type::fmi2CoSimulation as c_int;

@@ -1,14 +1,14 @@
 //! A small test model (a first-order lag with parameters of every type, one input with and
-//! one without direct feedthrough), its exported `fmi2*` functions, and `fmi2::testing`'s
+//! one without direct feedthrough), its exported `fmi2*` functions, and `legsim_fmi2::testing`'s
 //! recording logger under the names the tests use.
 #![allow(dead_code)]
 
 use std::ffi::{CString, c_int};
 use std::sync::LazyLock;
 
-use fmi2::model::{Causality::*, Variability::*};
-use fmi2::types::*;
-use fmi2::{DefaultExperiment, Logger, Model, ModelInfo, Status, Variable};
+use legsim_fmi2::model::{Causality::*, Variability::*};
+use legsim_fmi2::types::*;
+use legsim_fmi2::{DefaultExperiment, Logger, Model, ModelInfo, Status, Variable};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -213,16 +213,16 @@ impl Model for Lag {
     }
 }
 
-fmi2::export_fmi2!(Lag);
+legsim_fmi2::export_fmi2!(Lag);
 
 // Not every test binary uses every name.
 #[allow(unused_imports)]
-pub use fmi2::testing::{
+pub use legsim_fmi2::testing::{
     FixedLogger, LogRecord as Record, LogRecorder as Recorder, as_variadic, callbacks,
 };
 
 pub fn guid() -> CString {
-    CString::new(fmi2::description::guid::<Lag>()).unwrap()
+    CString::new(legsim_fmi2::description::guid::<Lag>()).unwrap()
 }
 
 /// An instance named "lag" with logging on.

@@ -1,8 +1,8 @@
 //! Shared helpers: drive the controller through the `Model` trait like the FMI layer does.
 #![allow(dead_code)]
 
-use fmi2::{Model, Status, VecLogger};
 use impedance_controller::{Controller, paper_set};
+use legsim_fmi2::{Model, Status, VecLogger};
 
 pub const H: f64 = 0.001;
 

@@ -1,7 +1,7 @@
 //! A minimal master for the plant through the `Model` trait, as the FMI layer drives it.
 #![allow(dead_code)]
 
-use fmi2::{Model, VecLogger};
+use legsim_fmi2::{Model, VecLogger};
 use prosthesis_plant::Plant;
 
 pub struct Sim {
@@ -27,7 +27,10 @@ impl Sim {
         plant.check_parameters().unwrap();
         let mut log = VecLogger::default();
         plant.setup_experiment(0.0, None);
-        assert_eq!(plant.exit_initialization_mode(&mut log), fmi2::Status::Ok);
+        assert_eq!(
+            plant.exit_initialization_mode(&mut log),
+            legsim_fmi2::Status::Ok
+        );
         Sim {
             plant,
             log,
@@ -52,12 +55,15 @@ impl Sim {
         Plant::info().variables[vr(name)]
             .write(&mut self.plant, value)
             .unwrap();
-        assert_eq!(self.plant.calculate_values(&mut self.log), fmi2::Status::Ok);
+        assert_eq!(
+            self.plant.calculate_values(&mut self.log),
+            legsim_fmi2::Status::Ok
+        );
     }
 
     pub fn step(&mut self, h: f64) {
         let status = self.plant.do_step(self.time, h, &mut self.log);
-        assert_eq!(status, fmi2::Status::Ok, "{:?}", self.log.messages);
+        assert_eq!(status, legsim_fmi2::Status::Ok, "{:?}", self.log.messages);
         self.time += h;
     }
 

@@ -10,8 +10,8 @@ use std::process::Command;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use fmi2::Model;
-use fmi2::description::DEFAULT_RELEASE;
+use legsim_fmi2::Model;
+use legsim_fmi2::description::DEFAULT_RELEASE;
 use legsim_package::{Binary, FmiVersion, FmuContents, write_fmu};
 
 /// The workspace root (this crate lives in `<root>/test-fmus/models`).
@@ -238,7 +238,7 @@ impl TestFmu {
             ),
             TestFmu::GainDenying { file, capability } => {
                 let gain = build_cdylib("legsim-test-fmu-gain", "legsim_test_fmu_gain");
-                let xml = fmi2::description::model_description_xml::<crate::Gain>();
+                let xml = legsim_fmi2::description::model_description_xml::<crate::Gain>();
                 let (on, off) = (
                     format!("{capability}=\"true\""),
                     format!("{capability}=\"false\""),

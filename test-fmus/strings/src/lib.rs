@@ -1,3 +1,3 @@
 //! The `Strings` test model as an FMI 2.0 Co-Simulation binary.
 
-fmi2::export_fmi2!(legsim_test_models::Strings);
+legsim_fmi2::export_fmi2!(legsim_test_models::Strings);

@@ -16,7 +16,7 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::fmt;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use fmi2::{Logger, Model, Status, VarType};
+use legsim_fmi2::{Logger, Model, Status, VarType};
 use legsim_test_models::Strings;
 
 const OK: c_int = 0;
@@ -84,7 +84,7 @@ impl<M: Model> Shell<M> {
     }
 
     /// The declared variable behind value reference `vr` if it has type `t`.
-    fn variable(&self, vr: u32, t: VarType) -> Option<&'static fmi2::Variable<M>> {
+    fn variable(&self, vr: u32, t: VarType) -> Option<&'static legsim_fmi2::Variable<M>> {
         let v = M::info().variables.get((vr as usize).checked_sub(1)?)?;
         (v.var_type == t).then_some(v)
     }
@@ -247,7 +247,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             );
             return std::ptr::null_mut();
         }
-        match fmi2::slave::model_with_start_values::<Model3>(None) {
+        match legsim_fmi2::slave::model_with_start_values::<Model3>(None) {
             Ok(model) => Box::into_raw(Box::new(Shell {
                 model,
                 initialized: false,

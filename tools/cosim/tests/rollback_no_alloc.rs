@@ -7,7 +7,7 @@ use legsim_test_models::harness::LOOP_SYSTEM as LOOP;
 use legsim_test_models::harness::{self, TestFmu};
 
 #[global_allocator]
-static ALLOCATOR: fmi2::testing::CountingAllocator = fmi2::testing::CountingAllocator;
+static ALLOCATOR: legsim_fmi2::testing::CountingAllocator = legsim_fmi2::testing::CountingAllocator;
 
 /// Set in the child process that does the counting.
 const CHILD: &str = "LEGSIM_ROLLBACK_NO_ALLOC_CHILD";
@@ -60,10 +60,10 @@ fn rejections_restores_and_substeps_allocate_nothing() {
         ..RunOptions::default()
     };
     let allocations = |stop: f64| {
-        let before = fmi2::testing::allocations();
+        let before = legsim_fmi2::testing::allocations();
         // A sink: a growing Vec would count as the loop's allocations.
         let summary = run(&package, &options(stop), std::io::sink()).unwrap();
-        (fmi2::testing::allocations() - before, summary)
+        (legsim_fmi2::testing::allocations() - before, summary)
     };
     allocations(1.0); // one-time initialisation (thread-locals, lazy statics)
     // The fewest of three runs each (kept from before the private TMPDIR: harmless).

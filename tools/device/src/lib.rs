@@ -5,7 +5,7 @@
 //! thread; a timing report. See README.md for the loop, the timing model, the safety layer,
 //! the UDP protocol, the config keys and the report fields.
 //!
-//! The crate has no `unsafe`: the FMI boundary is the `fmi2` crate's importer, and the
+//! The crate has no `unsafe`: the FMI boundary is the importer's (`legsim-import`), and the
 //! operating-system calls go through `nix`, `thread-priority` and `signal-hook`.
 
 #![forbid(unsafe_code)]

@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::Causality;
-use fmi2::description::units::base_unit;
+use legsim_fmi2::Causality;
+use legsim_fmi2::description::units::base_unit;
 use legsim_import::{ModelDescription, ModelVariable, ScalarType};
 
 /// What the contract says of one name the device uses.
@@ -201,7 +201,7 @@ impl NameMapping {
 }
 
 fn causality_name(c: Causality) -> &'static str {
-    fmi2::description::causality_name(c)
+    legsim_fmi2::description::causality_name(c)
 }
 
 /// The variable plays the contract's role: an input for a contract input, an output for an

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::Causality;
+use legsim_fmi2::Causality;
 use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
 

@@ -12,7 +12,7 @@ use legsim_device::timing::now_ns;
 use legsim_device::transport::Sil;
 
 #[global_allocator]
-static ALLOCATOR: fmi2::testing::CountingAllocator = fmi2::testing::CountingAllocator;
+static ALLOCATOR: legsim_fmi2::testing::CountingAllocator = legsim_fmi2::testing::CountingAllocator;
 
 #[test]
 fn the_loop_body_does_not_allocate_after_warm_up() {
@@ -36,7 +36,7 @@ fn the_loop_body_does_not_allocate_after_warm_up() {
     for d in 0..100 {
         rt.period(d, now_ns(), 0, 1.0);
     }
-    let before = fmi2::testing::allocations();
+    let before = legsim_fmi2::testing::allocations();
     for d in 100..3100 {
         let wake = now_ns();
         rt.period(d, wake, 0, 1.0);
@@ -49,7 +49,7 @@ fn the_loop_body_does_not_allocate_after_warm_up() {
         }
         latched = rt.period(d, now_ns(), 0, 0.5);
     }
-    let after = fmi2::testing::allocations();
+    let after = legsim_fmi2::testing::allocations();
     assert_eq!(after - before, 0, "allocations in 3100 periods of the loop");
     assert_eq!(latched, 0.0);
     assert_eq!(rt.stats.iterations, 3200);

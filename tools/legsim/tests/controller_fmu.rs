@@ -4,7 +4,7 @@
 use legsim_import::Component;
 use std::path::PathBuf;
 
-use fmi2::{Model, VecLogger};
+use legsim_fmi2::{Model, VecLogger};
 use impedance_controller::{Controller, paper_set, vr};
 use legsim_import::InstanceOptions;
 use legsim_import::fmu::Fmu;

@@ -8,8 +8,8 @@
 
 use std::path::Path;
 
-use fmi2::description::{DEFAULT_RELEASE, guid, model_description_xml};
-use fmi2::{Causality, Model};
+use legsim_fmi2::description::{DEFAULT_RELEASE, guid, model_description_xml};
+use legsim_fmi2::{Causality, Model};
 use impedance_controller::Controller;
 use legsim_cosim::{Coupling, Package, RunOptions};
 use legsim_import::{ModelDescription, ScalarType};

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use fmi2::description::model_description_xml;
+use legsim_fmi2::description::model_description_xml;
 
 fn check(model_identifier: &str, generated: String) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -84,7 +84,7 @@ fn options_override_the_default_experiment_and_names_may_be_qualified() {
 fn the_start_time_comes_from_the_fmu() {
     let dir = tempfile::tempdir().unwrap();
     let so = harness::build_cdylib("legsim-test-fmu-first-order", "legsim_test_fmu_first_order");
-    let xml = fmi2::description::model_description_xml::<legsim_test_models::FirstOrder>();
+    let xml = legsim_fmi2::description::model_description_xml::<legsim_test_models::FirstOrder>();
     let shifted = xml.replacen(r#"startTime="0.0""#, r#"startTime="0.5""#, 1);
     assert_ne!(shifted, xml, "the description has startTime=\"0.0\"");
     let fmu = dir.path().join("Late.fmu");

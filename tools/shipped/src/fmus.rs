@@ -7,8 +7,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use fmi2::description::documentation_html_for;
 use impedance_controller::Controller;
+use legsim_fmi2::description::documentation_html_for;
 use legsim_model::{Model, Release};
 use prosthesis_plant::Plant;
 
@@ -16,7 +16,7 @@ use legsim_package::{Build, FmiVersion, FmuSpec, Platform, package_fmus};
 
 /// The FMI 2.0 FMUs: the cdylibs of `fmu-controller/fmu` and `fmu-plant/fmu`.
 pub fn shipped_fmus() -> [FmuSpec; 2] {
-    use fmi2::description::model_description_xml_for;
+    use legsim_fmi2::description::model_description_xml_for;
     [
         FmuSpec {
             model_identifier: "ImpedanceController",

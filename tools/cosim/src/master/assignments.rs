@@ -7,7 +7,7 @@
 //! them (it has no Configuration Mode).
 
 use anyhow::{Context, Result, bail};
-use fmi2::{Causality, Variability};
+use legsim_fmi2::{Causality, Variability};
 use legsim_import::Component;
 use legsim_import::{ModelDescription, ModelVariable, Values};
 

@@ -4,7 +4,7 @@
 //! FMI 3.0's serialisation and of its get calls).
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::Causality;
+use legsim_fmi2::Causality;
 use legsim_import::ModelVariable;
 use legsim_import::{CallError, ScalarType};
 

@@ -2,7 +2,7 @@
 //! run at every communication point.
 
 use anyhow::{Context, Result, bail};
-use fmi2::Causality;
+use legsim_fmi2::Causality;
 use legsim_import::{CallError, ModelDescription, ModelVariable};
 
 use super::Coupling;

@@ -13,7 +13,7 @@ use legsim_import::Component;
 use std::io::Write;
 
 use anyhow::{Context, Result, bail};
-use fmi2::Status;
+use legsim_fmi2::Status;
 use legsim_import::{ModelDescription, SavedState};
 
 use super::buffers::Kind;
@@ -428,7 +428,7 @@ mod tests {
     }
 
     fn gain_description(patch: Option<(&str, &str)>) -> ModelDescription {
-        let mut xml = fmi2::description::model_description_xml::<legsim_test_models::Gain>();
+        let mut xml = legsim_fmi2::description::model_description_xml::<legsim_test_models::Gain>();
         if let Some((from, to)) = patch {
             assert!(xml.contains(from), "{from} not in the description");
             xml = xml.replace(from, to);
