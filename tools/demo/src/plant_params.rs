@@ -3,7 +3,7 @@
 //! those of the run's plant.
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_fmi2::{Causality, Logger, Model, Status};
+use legsim_model::{Causality, Logger, Model, Status};
 use prosthesis_plant::Plant;
 
 /// A plant with every `INSTANCE.NAME=VALUE` of `params` that names a plant parameter of

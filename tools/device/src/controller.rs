@@ -4,11 +4,11 @@ use legsim_import::Component;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_fmi2::{Causality, Variability};
 use legsim_cosim::ssp::{ParameterValue, parse_ssv};
 use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
 use legsim_import::{InstanceOptions, ScalarType};
+use legsim_model::{Causality, Variability};
 
 use crate::mapping::{NameMapping, Resolved};
 

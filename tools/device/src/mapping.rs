@@ -7,9 +7,9 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_fmi2::Causality;
-use legsim_fmi2::description::units::base_unit;
 use legsim_import::{ModelDescription, ModelVariable, ScalarType};
+use legsim_model::Causality;
+use legsim_model::units::base_unit;
 
 /// What the contract says of one name the device uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -201,7 +201,7 @@ impl NameMapping {
 }
 
 fn causality_name(c: Causality) -> &'static str {
-    legsim_fmi2::description::causality_name(c)
+    legsim_model::validate::causality_name(c)
 }
 
 /// The variable plays the contract's role: an input for a contract input, an output for an

@@ -10,7 +10,7 @@ use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use legsim_fmi2::Causality;
+use legsim_model::Causality;
 
 use crate::controller::{
     ParamAssignment, open_and_initialize, parse_param, real_vrs, ssv_assignments,

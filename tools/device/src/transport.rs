@@ -7,9 +7,9 @@ use std::path::Path;
 use std::time::Duration;
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_fmi2::Causality;
 use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
+use legsim_model::Causality;
 
 use crate::controller::{ParamAssignment, open_and_initialize, real_vrs};
 use crate::protocol::{CommandFrame, HELLO, SENSOR_FRAME_LEN, SensorFrame, is_newer};

@@ -4,10 +4,10 @@
 use legsim_import::Component;
 use std::path::PathBuf;
 
-use legsim_fmi2::{Model, VecLogger};
 use impedance_controller::{Controller, paper_set, vr};
 use legsim_import::InstanceOptions;
 use legsim_import::fmu::Fmu;
+use legsim_model::{Model, VecLogger};
 
 /// The packaged FMU of `tests/run` (LEGSIM_FMU_DIR), or one built and packed for this test.
 fn controller_fmu(dir: &std::path::Path) -> PathBuf {

@@ -8,11 +8,12 @@
 
 use std::path::Path;
 
-use legsim_fmi2::description::{DEFAULT_RELEASE, guid, model_description_xml};
-use legsim_fmi2::{Causality, Model};
 use impedance_controller::Controller;
 use legsim_cosim::{Coupling, Package, RunOptions};
+use legsim_fmi2::description::model_description_xml;
 use legsim_import::{ModelDescription, ScalarType};
+use legsim_model::{Causality, Model};
+use legsim_model::{DEFAULT_RELEASE, guid};
 use legsim_test_models::harness;
 use prosthesis_plant::Plant;
 

@@ -12,8 +12,8 @@
 //!
 //! Print the current pairs with `cargo test -p legsim --test interface_versions -- --nocapture`.
 
-use legsim_fmi2::Model;
-use legsim_fmi2::description::guid;
+use legsim_model::Model;
+use legsim_model::guid;
 use legsim_model::{Released, check_releases};
 
 /// Every (model, version, GUID) released before the registries moved into the models: the

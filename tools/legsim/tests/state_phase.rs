@@ -10,11 +10,11 @@
 use legsim_import::Component;
 use std::path::{Path, PathBuf};
 
-use legsim_fmi2::Variability;
 use impedance_controller::Controller;
 use legsim_import::InstanceOptions;
 use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
+use legsim_model::Variability;
 use prosthesis_plant::Plant;
 
 const H: f64 = 1e-3;
@@ -22,7 +22,7 @@ const CHANGE_AT: f64 = 10.0;
 const STOP: f64 = 20.0;
 
 /// The packaged FMU of `tests/run` (LEGSIM_FMU_DIR), or one built and packed for this test.
-fn packaged<M: legsim_fmi2::Model>(dir: &Path, id: &str, package: &str, lib: &str) -> PathBuf {
+fn packaged<M: legsim_model::Model>(dir: &Path, id: &str, package: &str, lib: &str) -> PathBuf {
     if let Some(d) = std::env::var_os("LEGSIM_FMU_DIR") {
         let p = PathBuf::from(d).join(format!("{id}.fmu"));
         if p.exists() {

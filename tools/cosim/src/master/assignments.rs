@@ -7,9 +7,9 @@
 //! them (it has no Configuration Mode).
 
 use anyhow::{Context, Result, bail};
-use legsim_fmi2::{Causality, Variability};
 use legsim_import::Component;
 use legsim_import::{ModelDescription, ModelVariable, Values};
+use legsim_model::{Causality, Variability};
 
 use super::RunOptions;
 use super::buffers::{Kind, element_count, kind_of};

@@ -4,9 +4,9 @@
 //! FMI 3.0's serialisation and of its get calls).
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_fmi2::Causality;
 use legsim_import::ModelVariable;
 use legsim_import::{CallError, ScalarType};
+use legsim_model::Causality;
 
 use super::buffers::{Buffers, Kind, Slot, element_count, kind_of};
 use super::members::{Member, member_index};

@@ -2,8 +2,8 @@
 //! run at every communication point.
 
 use anyhow::{Context, Result, bail};
-use legsim_fmi2::Causality;
 use legsim_import::{CallError, ModelDescription, ModelVariable};
+use legsim_model::Causality;
 
 use super::Coupling;
 use super::buffers::{Buffers, Kind, Slot, element_count, kind_of};

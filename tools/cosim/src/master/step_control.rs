@@ -13,8 +13,8 @@ use legsim_import::Component;
 use std::io::Write;
 
 use anyhow::{Context, Result, bail};
-use legsim_fmi2::Status;
 use legsim_import::{ModelDescription, SavedState};
+use legsim_model::Status;
 
 use super::buffers::Kind;
 use super::members::Member;

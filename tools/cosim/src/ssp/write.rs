@@ -49,7 +49,7 @@ pub fn write_ssv(dir: &Path, name: &str, parameters: &[Parameter]) -> Result<Pat
 
 /// `(variable name, value)` pairs typed by model `M`'s declaration (an Integer variable gets
 /// an `ssv:Integer`, ...); an unknown name or a non-integral Integer value is an error.
-pub fn parameters_for<M: legsim_fmi2::Model>(values: &[(String, f64)]) -> Result<Vec<Parameter>> {
+pub fn parameters_for<M: legsim_model::Model>(values: &[(String, f64)]) -> Result<Vec<Parameter>> {
     let info = M::info();
     values
         .iter()
@@ -60,9 +60,11 @@ pub fn parameters_for<M: legsim_fmi2::Model>(values: &[(String, f64)]) -> Result
                 .find(|var| var.name == name)
                 .with_context(|| format!("{} has no variable {name:?}", info.model_identifier))?;
             let value = match var.var_type {
-                legsim_fmi2::VarType::Real => ParameterValue::Real(*v),
-                legsim_fmi2::VarType::Integer if v.fract() == 0.0 => ParameterValue::Integer(*v as i64),
-                legsim_fmi2::VarType::Boolean if *v == 0.0 || *v == 1.0 => {
+                legsim_model::VarType::Real => ParameterValue::Real(*v),
+                legsim_model::VarType::Integer if v.fract() == 0.0 => {
+                    ParameterValue::Integer(*v as i64)
+                }
+                legsim_model::VarType::Boolean if *v == 0.0 || *v == 1.0 => {
                     ParameterValue::Boolean(*v == 1.0)
                 }
                 _ => bail!("{name} = {v} does not fit its type {:?}", var.var_type),
