@@ -18,6 +18,7 @@ pub mod qp;
 pub mod scientific;
 pub mod search;
 pub mod storage;
+pub mod stride;
 
 use std::time::Instant;
 

@@ -18,8 +18,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::data::{DataError, GaitData, Joint, ReadOptions, periodic_derivative};
 use crate::storage::Storage;
+use crate::stride::{DataError, GaitData, Joint, periodic_derivative};
 
 /// Fewest samples per resampled gait cycle.
 pub const MIN_SAMPLES: usize = 20;
@@ -55,11 +55,10 @@ fn parse(text: &str) -> Result<Storage, DataError> {
     Storage::parse(text).map_err(|e| DataError::Other(e.to_string()))
 }
 
-/// Reads the storage text of the data file (and the files `opts.opensim` names).
-pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
+/// Reads the storage text of the data file for `joint` (and the files `o` names).
+pub fn read(text: &str, joint: Joint, o: &OpenSimOptions) -> Result<GaitData, DataError> {
     let data = parse(text)?;
-    let o = &opts.opensim;
-    let coordinate = coordinate_name(&data, opts.joint, o.side.as_deref())?;
+    let coordinate = coordinate_name(&data, joint, o.side.as_deref())?;
     let to_rad = if data.in_degrees {
         std::f64::consts::PI / 180.0
     } else {
@@ -128,7 +127,7 @@ pub fn read(text: &str, opts: &ReadOptions) -> Result<GaitData, DataError> {
             .collect()
     };
     let (mut theta, mut tau) = (mean(0), mean(1));
-    let sign = coordinate_sign(opts.joint, &theta);
+    let sign = coordinate_sign(joint, &theta);
     theta.iter_mut().for_each(|a| *a *= sign);
     // The contract's torque resists a positive angle: minus the generalized force.
     tau.iter_mut().for_each(|m| *m *= -sign);
@@ -364,16 +363,9 @@ mod tests {
         s.to_text()
     }
 
-    fn opts(joint: Joint) -> ReadOptions {
-        ReadOptions {
-            joint,
-            ..ReadOptions::default()
-        }
-    }
-
     #[test]
     fn reads_degrees_cuts_cycles_at_the_force_and_converts_the_signs() {
-        let g = read(&storage(1.0), &opts(Joint::Ankle)).unwrap();
+        let g = read(&storage(1.0), Joint::Ankle, &OpenSimOptions::default()).unwrap();
         assert_eq!(g.len(), 120, "the data's 10 ms over 1.2 s");
         assert!((g.stride_period.unwrap() - 1.2).abs() < 1e-6);
         // Rising edges at 1.2, 2.4 and 3.6 s (none at 0, where the data starts loaded): two
@@ -391,8 +383,8 @@ mod tests {
 
     #[test]
     fn a_flexion_negative_knee_is_turned_to_the_contract() {
-        let pos = read(&storage(1.0), &opts(Joint::Knee)).unwrap();
-        let neg = read(&storage(-1.0), &opts(Joint::Knee)).unwrap();
+        let pos = read(&storage(1.0), Joint::Knee, &OpenSimOptions::default()).unwrap();
+        let neg = read(&storage(-1.0), Joint::Knee, &OpenSimOptions::default()).unwrap();
         for i in 0..pos.len() {
             assert!((pos.theta[i] - neg.theta[i]).abs() < 1e-12);
             assert!((pos.tau[i] - neg.tau[i]).abs() < 1e-12);
@@ -410,9 +402,13 @@ mod tests {
         // it would be read as radians.
         let text = storage(1.0);
         assert!(text.contains("inDegrees=yes"));
-        let e = read(&text.replace("inDegrees=yes\n", ""), &opts(Joint::Ankle))
-            .unwrap_err()
-            .to_string();
+        let e = read(
+            &text.replace("inDegrees=yes\n", ""),
+            Joint::Ankle,
+            &OpenSimOptions::default(),
+        )
+        .unwrap_err()
+        .to_string();
         assert!(
             e.contains("no inDegrees") && e.contains("add inDegrees=yes"),
             "{e}"
@@ -421,7 +417,8 @@ mod tests {
         assert!(
             read(
                 &text.replace("inDegrees=yes", "inDegrees=no"),
-                &opts(Joint::Ankle)
+                Joint::Ankle,
+                &OpenSimOptions::default()
             )
             .is_ok()
         );
@@ -430,24 +427,31 @@ mod tests {
     #[test]
     fn an_empty_file_is_an_error_not_a_panic() {
         let header = "x\nendheader\ntime\tankle_angle_r\tankle_angle_r_moment\n";
-        let mut o = opts(Joint::Ankle);
-        o.opensim.events = Some(vec![0.0, 1.0]);
-        assert!(read(header, &o).is_err());
+        let mut o = OpenSimOptions::default();
+        o.events = Some(vec![0.0, 1.0]);
+        assert!(read(header, Joint::Ankle, &o).is_err());
     }
 
     #[test]
     fn events_replace_the_force_and_errors_name_what_is_missing() {
-        let mut o = opts(Joint::Ankle);
-        o.opensim.events = Some(vec![0.0, 1.2, 2.4, 3.6]);
-        assert!(read(&storage(1.0), &o).unwrap().format.contains("3 cycles"));
-        o.opensim.events = Some(vec![1.0]);
-        assert!(read(&storage(1.0), &o).is_err());
+        let mut o = OpenSimOptions::default();
+        o.events = Some(vec![0.0, 1.2, 2.4, 3.6]);
+        assert!(
+            read(&storage(1.0), Joint::Ankle, &o)
+                .unwrap()
+                .format
+                .contains("3 cycles")
+        );
+        o.events = Some(vec![1.0]);
+        assert!(read(&storage(1.0), Joint::Ankle, &o).is_err());
         // A 13 s stride is refused as a --stride-period of 13 s is (issue 30, class 4).
-        o.opensim.events = Some(vec![0.0, 13.0]);
-        let e = read(&storage(1.0), &o).unwrap_err().to_string();
+        o.events = Some(vec![0.0, 13.0]);
+        let e = read(&storage(1.0), Joint::Ankle, &o)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("--events") && e.contains("lasts 13 s"), "{e}");
         let no_moment = storage(1.0).replace("ankle_angle_r_moment", "other");
-        let e = read(&no_moment, &opts(Joint::Ankle))
+        let e = read(&no_moment, Joint::Ankle, &OpenSimOptions::default())
             .unwrap_err()
             .to_string();
         assert!(
@@ -455,13 +459,15 @@ mod tests {
             "{e}"
         );
         let no_force = storage(1.0).replace("ground_force_vy", "x");
-        let e = read(&no_force, &opts(Joint::Ankle))
+        let e = read(&no_force, Joint::Ankle, &OpenSimOptions::default())
             .unwrap_err()
             .to_string();
         assert!(e.contains("--events"), "{e}");
-        let mut left = opts(Joint::Ankle);
-        left.opensim.side = Some("l".into());
-        let e = read(&storage(1.0), &left).unwrap_err().to_string();
+        let mut left = OpenSimOptions::default();
+        left.side = Some("l".into());
+        let e = read(&storage(1.0), Joint::Ankle, &left)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("ankle_angle_l"), "{e}");
     }
 }

@@ -12,8 +12,8 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT,
 };
 
-use crate::data::GaitData;
 use crate::model::{Sections, basis_row};
+use crate::stride::GaitData;
 
 /// Everything of the fixed-equilibrium QP that does not depend on the equilibria.
 pub struct QpProblem {
