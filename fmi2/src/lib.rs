@@ -1,6 +1,7 @@
 //! FMI 2.0 Co-Simulation for Rust models, without libclang.
 //!
-//! - [`types`]: the C types of the standard, written by hand.
+//! - [`types`]: the C types of the standard, written by hand (`legsim-fmi2-types`, which the
+//!   importer uses too), re-exported.
 //! - [`model`]: the model core (`legsim-model`), re-exported: what a model author implements
 //!   ([`Model`]) and declares ([`ModelInfo`]), in no FMI version.
 //! - [`slave`]: the generic layer behind the 34 exported `fmi2*` functions (state machine,
@@ -16,7 +17,9 @@
 pub mod description;
 pub mod slave;
 pub mod testing;
-pub mod types;
+/// The C types of the standard (`legsim-fmi2-types`), re-exported: the shell's and the
+/// importer's one declaration.
+pub use legsim_fmi2_types as types;
 
 /// The model core, re-exported for the models and tools that name it through this crate.
 pub use legsim_model as model;

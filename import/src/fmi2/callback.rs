@@ -4,7 +4,7 @@
 
 use std::ffi::{c_char, c_int};
 
-use legsim_fmi2::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String};
+use legsim_fmi2_types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2String};
 
 use crate::log::{LogLine, LogSink, c_text, status_from_raw};
 
@@ -74,7 +74,7 @@ pub(super) fn logger_callback() -> fmi2CallbackLogger {
             unsafe extern "C" fn(
                 fmi2ComponentEnvironment,
                 fmi2String,
-                legsim_fmi2::types::fmi2Status,
+                legsim_fmi2_types::fmi2Status,
                 fmi2String,
                 fmi2String,
                 ...

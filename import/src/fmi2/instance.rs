@@ -5,7 +5,7 @@ use std::path::Path;
 use std::ptr::NonNull;
 use std::sync::Arc;
 
-use legsim_fmi2::types::{
+use legsim_fmi2_types::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2False, fmi2Status,
     fmi2StatusKind, fmi2String, fmi2True, fmi2Type, fmi2ValueReference,
 };

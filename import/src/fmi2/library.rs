@@ -3,7 +3,7 @@
 use std::ffi::{CStr, c_char, c_int, c_void};
 use std::path::{Path, PathBuf};
 
-use legsim_fmi2::types::{
+use legsim_fmi2_types::{
     fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real,
     fmi2String, fmi2ValueReference,
 };
@@ -177,21 +177,21 @@ impl Library {
 
     fn check_version(&self) -> Result<(), ImportError> {
         let version = self.version();
-        if version != legsim_fmi2::types::FMI2_VERSION {
+        if version != legsim_fmi2_types::FMI2_VERSION {
             return Err(ImportError::Version {
                 path: self.path.clone(),
                 function: "fmi2GetVersion",
                 found: version,
-                expected: legsim_fmi2::types::FMI2_VERSION.into(),
+                expected: legsim_fmi2_types::FMI2_VERSION.into(),
             });
         }
         let platform = static_text(self.functions.get_types_platform);
-        if platform != legsim_fmi2::types::FMI2_TYPES_PLATFORM {
+        if platform != legsim_fmi2_types::FMI2_TYPES_PLATFORM {
             return Err(ImportError::Version {
                 path: self.path.clone(),
                 function: "fmi2GetTypesPlatform",
                 found: platform,
-                expected: legsim_fmi2::types::FMI2_TYPES_PLATFORM.into(),
+                expected: legsim_fmi2_types::FMI2_TYPES_PLATFORM.into(),
             });
         }
         Ok(())
