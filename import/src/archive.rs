@@ -8,6 +8,8 @@ use std::path::{Component, Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
+use crate::error::ImportError;
+
 /// Limits against hostile or broken archives.
 #[derive(Debug, Clone, Copy)]
 pub struct Limits {
@@ -43,7 +45,11 @@ impl Unpacked {
 }
 
 /// The entry's relative path, or an error for anything that could escape the directory.
-pub fn safe_relative_path(name: &str) -> Result<PathBuf> {
+pub fn safe_relative_path(name: &str) -> Result<PathBuf, ImportError> {
+    Ok(relative_path(name)?)
+}
+
+fn relative_path(name: &str) -> Result<PathBuf> {
     if name.contains('\\') || name.contains('\0') {
         bail!("entry {name:?}: backslash or NUL in the name");
     }
@@ -98,7 +104,7 @@ fn check_declared<R: io::Read + io::Seek>(
         let entry = zip.by_index_raw(index)?;
         let name = entry.name()?.into_owned();
         // Names equal after `./` and `//` are removed (`a/b` and `./a/b`) are duplicates too.
-        let clean = safe_relative_path(&name).with_context(|| archive.display().to_string())?;
+        let clean = relative_path(&name).with_context(|| archive.display().to_string())?;
         if !seen.insert(clean.clone()) && !entry.is_dir() {
             bail!(
                 "{}: entry {name:?} duplicates another entry ({}): an archive must not contain \
@@ -167,7 +173,11 @@ pub struct Archive {
 
 /// Opens `archive` for reading in place: every entry is checked as [`unpack`] checks it
 /// (count, names that could escape, symbolic links, duplicates, declared sizes).
-pub fn open(archive: &Path, limits: Limits) -> Result<Archive> {
+pub fn open(archive: &Path, limits: Limits) -> Result<Archive, ImportError> {
+    Ok(open_in_place(archive, limits)?)
+}
+
+fn open_in_place(archive: &Path, limits: Limits) -> Result<Archive> {
     let zip = open_checked(archive, limits)?;
     let names = zip
         .file_names()
@@ -190,7 +200,11 @@ impl Archive {
 
     /// The bytes of the entry called exactly `name`, at most [`Limits::max_entry_bytes`] (an
     /// entry that turns out longer than it declared is refused while reading).
-    pub fn read(&mut self, name: &str) -> Result<Vec<u8>> {
+    pub fn read(&mut self, name: &str) -> Result<Vec<u8>, ImportError> {
+        Ok(self.read_entry(name)?)
+    }
+
+    fn read_entry(&mut self, name: &str) -> Result<Vec<u8>> {
         let context = || format!("{}: entry {name:?}", self.path.display());
         let mut entry = self.zip.by_name(name).with_context(context)?;
         let mut bytes = Vec::new();
@@ -201,9 +215,14 @@ impl Archive {
 }
 
 /// Unpacks `archive` into a new private temporary directory.
-pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
+pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked, ImportError> {
+    Ok(unpack_archive(archive, limits)?)
+}
+
+/// [`unpack`] with its context chain, for the readers in this crate.
+pub(crate) fn unpack_archive(archive: &Path, limits: Limits) -> Result<Unpacked> {
     let mut zip = open_checked(archive, limits)?;
-    let dir = owned_tempdir("")?;
+    let dir = new_tempdir("")?;
     let mut total = 0u64;
     for index in 0..zip.len() {
         let mut entry = zip.by_index(index)?;
@@ -212,7 +231,7 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
         if entry.is_symlink() {
             bail!("{}: symbolic links are not allowed", context());
         }
-        let relative = safe_relative_path(&name).with_context(|| archive.display().to_string())?;
+        let relative = relative_path(&name).with_context(|| archive.display().to_string())?;
         let target = dir.path().join(&relative);
         if entry.is_dir() {
             fs::create_dir_all(&target).with_context(context)?;
@@ -237,7 +256,11 @@ pub fn unpack(archive: &Path, limits: Limits) -> Result<Unpacked> {
 /// (`kind` is `""` for unpacked archives, `"sweep-"` for a sweep's staged copies), removed
 /// on drop; the directories of either kind that dead processes of this user left behind
 /// (SIGKILL) are removed first.
-pub fn owned_tempdir(kind: &str) -> Result<tempfile::TempDir> {
+pub fn owned_tempdir(kind: &str) -> Result<tempfile::TempDir, ImportError> {
+    Ok(new_tempdir(kind)?)
+}
+
+fn new_tempdir(kind: &str) -> Result<tempfile::TempDir> {
     let dir = tempfile::Builder::new()
         .prefix(&owner_prefix(kind))
         .tempdir()

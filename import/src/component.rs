@@ -102,17 +102,12 @@ pub trait Component {
 
 /// The error of an FMI 3.0-only call on an FMI 2.0 instance.
 fn no_fmi2_call(instance: &str, function: &'static str, vrs: &[u32]) -> CallError {
-    CallError {
-        instance: instance.to_owned(),
+    CallError::refused(
+        instance,
         function,
-        time: 0.0,
-        status: None,
-        raw_status: -1,
-        log: Vec::new(),
-        note: Some(format!(
-            "not called (value references {vrs:?}): an FMI 2.0 instance has no such call"
-        )),
-    }
+        0.0,
+        format!("not called (value references {vrs:?}): an FMI 2.0 instance has no such call"),
+    )
 }
 
 /// An opened FMU of either version.
@@ -134,7 +129,11 @@ enum Kind {
 
 impl Fmu {
     /// Opens an `.fmu` archive or an unpacked FMU directory of FMI 2.0 or 3.0.
-    pub fn open(path: &Path) -> Result<Fmu> {
+    pub fn open(path: &Path) -> Result<Fmu, ImportError> {
+        Ok(Fmu::open_any(path)?)
+    }
+
+    fn open_any(path: &Path) -> Result<Fmu> {
         let (root, unpacked) = fmu::unpack_root(path)?;
         let xml = fmu::read_description(path, &root)?;
         if declared_major_version(&xml) != 3 {
@@ -145,7 +144,7 @@ impl Fmu {
             });
         }
         let description =
-            ModelDescription::parse_fmi3(&xml).with_context(|| path.display().to_string())?;
+            ModelDescription::read_fmi3(&xml).with_context(|| path.display().to_string())?;
         refuse_clocks(path, &description)?;
         check_shapes(&description).with_context(|| path.display().to_string())?;
         let library = load_fmi3(&root, &description).with_context(|| path.display().to_string())?;
@@ -319,15 +318,12 @@ impl Instance {
     fn fmi2_for_state(&mut self, function: &'static str) -> Result<&mut fmi2::Instance, CallError> {
         match self {
             Instance::Fmi2(i) => Ok(i),
-            Instance::Fmi3(i) => Err(CallError {
-                instance: i.name().to_string(),
+            Instance::Fmi3(i) => Err(CallError::refused(
+                i.name(),
                 function,
-                time: 0.0,
-                status: None,
-                raw_status: -1,
-                log: Vec::new(),
-                note: Some("not called: FMI 3.0 components have no FMU state support here".into()),
-            }),
+                0.0,
+                "not called: FMI 3.0 components have no FMU state support here",
+            )),
         }
     }
 

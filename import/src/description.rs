@@ -355,11 +355,11 @@ pub fn declared_major_version(xml: &str) -> u32 {
 
 impl ModelDescription {
     /// Reads a `modelDescription.xml` of either version (see [`declared_major_version`]).
-    pub fn read(xml: &str) -> anyhow::Result<ModelDescription> {
-        match declared_major_version(xml) {
-            3 => ModelDescription::parse_fmi3(xml),
-            _ => ModelDescription::parse(xml).context("modelDescription.xml (FMI 2.0)"),
-        }
+    pub fn read(xml: &str) -> Result<ModelDescription, ImportError> {
+        Ok(match declared_major_version(xml) {
+            3 => ModelDescription::read_fmi3(xml)?,
+            _ => ModelDescription::parse(xml).context("modelDescription.xml (FMI 2.0)")?,
+        })
     }
 
     /// The variable called `name`.

@@ -22,12 +22,45 @@ pub struct CallError {
     /// The status; `None` when the FMU returned a value outside the standard's enumeration
     /// (kept in `raw_status`) or a null pointer.
     pub status: Option<Status>,
-    /// The status as the FMU returned it (`-1` when the importer refused the call itself).
+    /// The status as the FMU returned it ([`CallError::REFUSED`] when the importer refused the
+    /// call itself or the FMU returned no status).
     pub raw_status: i32,
     /// The instance's most recent log lines, oldest first.
     pub log: Vec<LogLine>,
     /// Extra explanation from the importer (e.g. "returned a null pointer").
     pub note: Option<String>,
+}
+
+impl CallError {
+    /// The [`CallError::raw_status`] of a call the importer refused itself (or whose result,
+    /// a null pointer, carries no status): no FMI status has this value.
+    pub const REFUSED: i32 = -1;
+
+    /// A call the importer refused before calling the FMU, or that returned no status (a null
+    /// instance): `status` is `None`, `raw_status` [`CallError::REFUSED`], `note` says why, and
+    /// the log is empty (add the instance's with [`CallError::with_log`]).
+    #[cold]
+    pub fn refused(
+        instance: impl Into<String>,
+        function: &'static str,
+        time: f64,
+        note: impl Into<String>,
+    ) -> CallError {
+        CallError {
+            instance: instance.into(),
+            function,
+            time,
+            status: None,
+            raw_status: Self::REFUSED,
+            log: Vec::new(),
+            note: Some(note.into()),
+        }
+    }
+
+    /// The error with the instance's recent log lines.
+    pub fn with_log(self, log: Vec<LogLine>) -> CallError {
+        CallError { log, ..self }
+    }
 }
 
 /// The standard's spelling of a status in the version of `function` (`fmi3*` functions
@@ -127,6 +160,11 @@ pub enum ImportError {
     /// An argument the importer refuses before calling the FMU (a NUL byte in a name, ...).
     #[error("{0}")]
     Invalid(String),
+    /// An archive, a file or a description that cannot be read: what and where, outermost
+    /// first, each with its cause (`{:#}` prints the whole chain: "archive.fmu: entry ...:
+    /// ..."), as the unpacker and the readers build it.
+    #[error(transparent)]
+    Read(#[from] anyhow::Error),
 }
 
 /// `text` as a C string for an FMI call; a NUL byte inside is refused, naming `what`.

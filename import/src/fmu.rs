@@ -66,10 +66,10 @@ pub struct Fmu {
 impl Fmu {
     /// Opens an `.fmu` archive (unpacked into a private temporary directory, removed when the
     /// `Fmu` is dropped) or an already unpacked FMU directory.
-    pub fn open(path: &Path) -> Result<Fmu> {
+    pub fn open(path: &Path) -> Result<Fmu, ImportError> {
         let (root, unpacked) = unpack_root(path)?;
         let xml = read_description(path, &root)?;
-        Fmu::from_parts(path, root, unpacked, &xml)
+        Ok(Fmu::from_parts(path, root, unpacked, &xml)?)
     }
 
     /// [`Fmu::open`] after [`unpack_root`] and [`read_description`] (the master reads the
@@ -127,7 +127,7 @@ pub(crate) fn unpack_root(path: &Path) -> Result<(PathBuf, Option<Unpacked>)> {
     Ok(if path.is_dir() {
         (path.to_path_buf(), None)
     } else {
-        let unpacked = archive::unpack(path, Limits::default())?;
+        let unpacked = archive::unpack_archive(path, Limits::default())?;
         (unpacked.path().to_path_buf(), Some(unpacked))
     })
 }

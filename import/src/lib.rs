@@ -14,7 +14,9 @@
 //! - [`Component`]: the calls a master makes on an instance, one trait with two backends,
 //!   [`fmi2`] and [`fmi3`], where all `unsafe` of the import side lives; their failures are
 //!   one [`CallError`] (instance, function, time, status in the function's version, recent
-//!   log) and their FMUs' messages go to one log sink per instance ([`log`]).
+//!   log) and their FMUs' messages go to one log sink per instance ([`log`]);
+//! - everything else that can fail (opening, unpacking and reading an FMU or its description,
+//!   loading its binary, instantiating) returns the one [`ImportError`].
 //!
 //! ```no_run
 //! use legsim_import::{Component, Fmu, InstanceOptions};

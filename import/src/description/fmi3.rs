@@ -10,6 +10,8 @@ use anyhow::{Context as _, Result, bail};
 use legsim_model::{Causality, Variability};
 use serde::Deserialize;
 
+use crate::error::ImportError;
+
 use super::{
     CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, Dimension,
     ModelDescription, ModelVariable, OutputDependencies, ScalarType,
@@ -246,7 +248,12 @@ impl ModelDescription {
     /// `guid` holds the instantiation token, variables keep their FMI 3.0 value references,
     /// `Float64` is [`ScalarType::Real`] and `Int32` [`ScalarType::Integer`], the other types
     /// keep their FMI 3.0 names.
-    pub fn parse_fmi3(xml: &str) -> Result<ModelDescription> {
+    pub fn parse_fmi3(xml: &str) -> Result<ModelDescription, ImportError> {
+        Ok(ModelDescription::read_fmi3(xml)?)
+    }
+
+    /// [`ModelDescription::parse_fmi3`] with its context chain, for the readers in this crate.
+    pub(crate) fn read_fmi3(xml: &str) -> Result<ModelDescription> {
         let raw: RawDescription =
             quick_xml::de::from_str(xml).context("modelDescription.xml (FMI 3.0)")?;
         if !raw.fmi_version.starts_with("3.") {

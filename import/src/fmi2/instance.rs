@@ -128,15 +128,13 @@ impl Instance {
             )
         };
         let Some(component) = NonNull::new(component) else {
-            return Err(CallError {
-                instance: name.to_string(),
-                function: "fmi2Instantiate",
-                time: 0.0,
-                status: None,
-                raw_status: -1,
-                log: environment.sink.recent(),
-                note: Some("returned a null component (wrong GUID or resources?)".into()),
-            }
+            return Err(CallError::refused(
+                name,
+                "fmi2Instantiate",
+                0.0,
+                "returned a null component (wrong GUID or resources?)",
+            )
+            .with_log(environment.sink.recent())
             .into());
         };
         Ok(Instance {
@@ -273,17 +271,12 @@ impl Instance {
     #[cold]
     #[inline(never)]
     fn length_mismatch(&self, function: &'static str, vrs: usize, values: usize) -> CallError {
-        CallError {
-            instance: self.name.clone(),
+        CallError::refused(
+            self.name.as_str(),
             function,
-            time: self.time,
-            status: None,
-            raw_status: -1,
-            log: Vec::new(),
-            note: Some(format!(
-                "not called: {vrs} value references but {values} values"
-            )),
-        }
+            self.time,
+            format!("not called: {vrs} value references but {values} values"),
+        )
     }
 
     /// One fmi2Get{Real,Integer,Boolean} call: `T` is the C value type of `get`.
@@ -332,15 +325,8 @@ impl Instance {
     /// A call the importer refused or that returned something unusable.
     #[cold]
     fn bad_call(&self, function: &'static str, note: String) -> CallError {
-        CallError {
-            instance: self.name.clone(),
-            function,
-            time: self.time,
-            status: None,
-            raw_status: -1,
-            log: self.recent_log(),
-            note: Some(note),
-        }
+        CallError::refused(self.name.as_str(), function, self.time, note)
+            .with_log(self.recent_log())
     }
 
     fn do_step_checked(
@@ -399,15 +385,12 @@ impl Instance {
     }
 
     fn missing_state_function(&self, function: &'static str) -> CallError {
-        CallError {
-            instance: self.name.clone(),
+        CallError::refused(
+            self.name.as_str(),
             function,
-            time: self.time,
-            status: None,
-            raw_status: -1,
-            log: Vec::new(),
-            note: Some("not exported by this FMU".into()),
-        }
+            self.time,
+            "not exported by this FMU",
+        )
     }
 
     /// `fmi2GetFMUstate`: a new saved state.

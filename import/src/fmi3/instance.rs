@@ -111,15 +111,13 @@ impl Instance {
             )
         };
         let Some(raw) = NonNull::new(raw) else {
-            return Err(CallError {
-                instance: name.to_string(),
-                function: "fmi3InstantiateCoSimulation",
-                time: 0.0,
-                status: None,
-                raw_status: -1,
-                log: sink.recent(),
-                note: Some("returned null (wrong instantiation token or resources?)".into()),
-            }
+            return Err(CallError::refused(
+                name,
+                "fmi3InstantiateCoSimulation",
+                0.0,
+                "returned null (wrong instantiation token or resources?)",
+            )
+            .with_log(sink.recent())
             .into());
         };
         Ok(Instance {
@@ -153,6 +151,13 @@ impl Instance {
             log: self.recent_log(),
             note,
         }
+    }
+
+    /// A call the importer refused, or whose result it cannot use, with the recent log.
+    #[cold]
+    fn refused(&self, function: &'static str, note: impl Into<String>) -> CallError {
+        CallError::refused(self.name.as_str(), function, self.time, note)
+            .with_log(self.recent_log())
     }
 
     /// `Ok(status)` for OK and Warning; only allocates on error.
@@ -195,16 +200,12 @@ impl Instance {
         if vrs == values {
             return Ok(());
         }
-        Err(CallError {
-            log: Vec::new(),
-            ..self.error(
-                function,
-                -1,
-                Some(format!(
-                    "not called: {vrs} value references but {values} values"
-                )),
-            )
-        })
+        Err(CallError::refused(
+            self.name.as_str(),
+            function,
+            self.time,
+            format!("not called: {vrs} value references but {values} values"),
+        ))
     }
 
     /// `get` for scalars: one value per value reference.
@@ -326,7 +327,7 @@ impl Instance {
             }
             if p.is_null() {
                 let note = format!("the FMU returned a null Binary of {n} bytes");
-                return Err(self.error(F, -1, Some(note)));
+                return Err(self.refused(F, note));
             }
             // SAFETY: non-null; FMI 3.0 guarantees `n` readable bytes valid until the next
             // call on this instance, and they are copied before any other call.
@@ -371,7 +372,7 @@ impl Instance {
             .iter()
             .map(|v| c_string("a String value", v))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| self.error(F, -1, Some(format!("not called: {e}"))))?;
+            .map_err(|e| self.refused(F, format!("not called: {e}")))?;
         let pointers: Vec<*const c_char> = texts.iter().map(|t| t.as_ptr()).collect();
         self.set_elements(F, self.library.set_string, vrs, &pointers)
     }
@@ -391,8 +392,7 @@ impl Instance {
     ) -> Result<(), CallError> {
         for (value, &p) in values.iter_mut().zip(pointers) {
             if p.is_null() {
-                let note = Some("the FMU returned a null string".to_string());
-                return Err(self.error(function, -1, note));
+                return Err(self.refused(function, "the FMU returned a null string"));
             }
             // SAFETY: non-null; FMI 3.0 guarantees a NUL-terminated string valid until the
             // next call on this instance, and it is copied before any other call.
@@ -407,7 +407,7 @@ impl Instance {
     /// or the error for an FMU that does not export it.
     fn optional_function<T>(&self, function: &'static str, f: Option<T>) -> Result<T, CallError> {
         self.ensure_alive(function)?;
-        f.ok_or_else(|| self.error(function, -1, Some("not exported by this FMU".into())))
+        f.ok_or_else(|| self.refused(function, "not exported by this FMU"))
     }
 }
 
@@ -529,7 +529,7 @@ impl Component for Instance {
         let set = self.optional_function(F, self.library.set_string)?;
         if let Some(i) = values.iter().position(|v| v.contains('\0')) {
             let note = format!("not called: the text for vr {} contains a NUL byte", vrs[i]);
-            return Err(self.error(F, -1, Some(note)));
+            return Err(self.refused(F, note));
         }
         let mut bytes = std::mem::take(&mut self.string_bytes);
         bytes.clear();
