@@ -1,5 +1,6 @@
 //! Replays the committed fuzz corpora of `fuzz/` (targets `fmi_calls_controller`,
-//! `fmi_calls_plant`, `model_description`) through the same target bodies under plain
+//! `fmi_calls_plant`; `model_description`'s is the importer's, import/tests/fuzz_corpus.rs)
+//! through the same target bodies under plain
 //! `cargo test`: no cargo-fuzz, no nightly. The bodies and the replay loop are included from
 //! `fuzz/src/` by path, so a corpus entry that once crashed the fuzzer fails here too.
 #![cfg(all(
@@ -13,8 +14,6 @@ use std::path::Path;
 mod corpus;
 #[path = "../../fuzz/src/fmi_calls.rs"]
 mod fmi_calls;
-#[path = "../../fuzz/src/model_description.rs"]
-mod model_description;
 
 use corpus::replay;
 
@@ -29,11 +28,6 @@ fn fmi_calls_controller_corpus() {
 #[test]
 fn fmi_calls_plant_corpus() {
     replay("fmi_calls_plant", fmi_calls::run::<prosthesis_plant::Plant>);
-}
-
-#[test]
-fn model_description_corpus() {
-    replay("model_description", model_description::model_description);
 }
 
 /// Found by `fmi_calls_plant` (a libFuzzer timeout): `fmi2DoStep` on the plant with a long but

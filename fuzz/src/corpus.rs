@@ -1,7 +1,8 @@
 //! Replays a committed corpus (`fuzz/corpus/<target>/`) through a target body on stable, as
 //! plain `cargo test`: the one replay loop of the workspace's corpus tests (which include this
-//! file by path: `fmi2/tests/fuzz_corpus.rs`, `tools/cosim/tests/fuzz_corpus.rs`,
-//! `tools/estimate/tests/fuzz_corpus.rs`) and of `fuzz/tests/replay.rs`.
+//! file by path: `fmi2/tests/fuzz_corpus.rs`, `import/tests/fuzz_corpus.rs`,
+//! `tools/cosim/tests/fuzz_corpus.rs`, `tools/estimate/tests/fuzz_corpus.rs`) and of
+//! `fuzz/tests/replay.rs`.
 use std::path::{Path, PathBuf};
 
 /// `fuzz/corpus/<target>`, found from the manifest directory of the crate that compiles this

@@ -162,27 +162,3 @@ fn load_checked(root: &Path, description: &ModelDescription) -> Result<Library> 
     // Library::load checks fmi2GetVersion == "2.0" and the types platform.
     Ok(Library::load(&binary)?)
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn this_builds_platform_folders_are_the_standards_names() {
-        #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
-        assert_eq!(
-            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
-            ("linux64", "x86_64-linux", "so")
-        );
-        #[cfg(all(target_os = "linux", target_arch = "aarch64"))]
-        assert_eq!(
-            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
-            ("aarch64-linux", "aarch64-linux", "so")
-        );
-        #[cfg(all(target_os = "windows", target_arch = "x86_64"))]
-        assert_eq!(
-            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
-            ("win64", "x86_64-windows", "dll")
-        );
-    }
-}

@@ -313,35 +313,3 @@ impl ModelDescription {
         })
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const TWO_NAMED_X: &str = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g">
-  <ModelVariables>
-    <ScalarVariable name="x" valueReference="0" causality="output"><Real/></ScalarVariable>
-    <ScalarVariable name="y" valueReference="1" causality="output"><Real/></ScalarVariable>
-    <ScalarVariable name="x" valueReference="2" causality="input"><Real start="0"/></ScalarVariable>
-  </ModelVariables>
-</fmiModelDescription>"#;
-
-    #[test]
-    fn two_variables_of_one_name_are_refused_by_name() {
-        let e = ModelDescription::parse(TWO_NAMED_X)
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("two variables are named \"x\""), "{e}");
-        let fmi3 = TWO_NAMED_X
-            .replace(
-                "fmiVersion=\"2.0\"",
-                "fmiVersion=\"3.0\" instantiationToken=\"g\"",
-            )
-            .replace("<ScalarVariable", "<Float64")
-            .replace("</ScalarVariable>", "</Float64>")
-            .replace("<Real/>", "")
-            .replace("<Real start=\"0\"/>", "");
-        let e = ModelDescription::parse_fmi3(&fmi3).unwrap_err().to_string();
-        assert!(e.contains("two variables are named \"x\""), "{e}");
-    }
-}

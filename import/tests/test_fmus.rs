@@ -4,9 +4,9 @@
 use legsim_import::Component;
 use std::sync::Arc;
 
-use legsim_fmi2::Status;
 use legsim_import::fmi2::{Instance, Library};
 use legsim_import::{InstanceOptions, ModelDescription};
+use legsim_model::Status;
 use legsim_test_models::{Faulty, FirstOrder, Gain, fault, harness};
 
 fn library(package: &str, lib: &str) -> Arc<Library> {
@@ -59,7 +59,7 @@ fn a_library_without_fmi2_symbols_names_the_missing_one() {
 
 #[test]
 fn steps_the_first_order_model_exactly() {
-    let guid = legsim_fmi2::description::guid::<FirstOrder>();
+    let guid = legsim_model::guid::<FirstOrder>();
     let mut i = ready(first_order(), "ode", &guid);
     let vr = |n: &str| FirstOrder::info_vr(n);
     i.set_real(&[vr("T")], &[0.5]).unwrap();
@@ -95,7 +95,7 @@ fn wrong_guid_fails_instantiation_with_the_fmu_log() {
 
 #[test]
 fn an_error_status_reports_instance_function_time_status_and_log() {
-    let guid = legsim_fmi2::description::guid::<Faulty>();
+    let guid = legsim_model::guid::<Faulty>();
     let mut i = ready(faulty(), "bad", &guid);
     i.set_integer(&[Faulty::info_vr("mode")], &[fault::ERROR])
         .unwrap();
@@ -129,7 +129,7 @@ fn an_error_status_reports_instance_function_time_status_and_log() {
 
 #[test]
 fn discard_is_an_error_for_do_step_and_a_status_for_try_do_step() {
-    let guid = legsim_fmi2::description::guid::<Faulty>();
+    let guid = legsim_model::guid::<Faulty>();
     let mut i = ready(faulty(), "d", &guid);
     i.set_integer(&[Faulty::info_vr("mode")], &[fault::DISCARD])
         .unwrap();
@@ -149,7 +149,7 @@ fn discard_is_an_error_for_do_step_and_a_status_for_try_do_step() {
 
 #[test]
 fn a_panic_inside_do_step_becomes_an_error_with_its_message_logged() {
-    let guid = legsim_fmi2::description::guid::<Faulty>();
+    let guid = legsim_model::guid::<Faulty>();
     let mut i = ready(faulty(), "p", &guid);
     i.set_integer(&[Faulty::info_vr("mode")], &[fault::PANIC])
         .unwrap();
@@ -166,7 +166,7 @@ fn a_panic_inside_do_step_becomes_an_error_with_its_message_logged() {
 
 #[test]
 fn fmu_state_round_trips() {
-    let guid = legsim_fmi2::description::guid::<FirstOrder>();
+    let guid = legsim_model::guid::<FirstOrder>();
     let mut i = ready(first_order(), "s", &guid);
     i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode().unwrap();
@@ -185,7 +185,7 @@ fn fmu_state_round_trips() {
 
 #[test]
 fn many_instances_keep_separate_logs() {
-    let guid = legsim_fmi2::description::guid::<Faulty>();
+    let guid = legsim_model::guid::<Faulty>();
     let lib = faulty();
     let mut a = ready(lib.clone(), "a", &guid);
     let mut b = ready(lib, "b", &guid);
@@ -202,7 +202,7 @@ fn the_generated_description_reads_back() {
         .unwrap();
     assert_eq!(d.fmi_version, "2.0");
     assert_eq!(d.co_simulation_identifier().unwrap(), "Gain");
-    assert_eq!(d.guid, legsim_fmi2::description::guid::<Gain>());
+    assert_eq!(d.guid, legsim_model::guid::<Gain>());
     let y = d.variable_index("y").unwrap();
     let u = d.variable_index("u").unwrap();
     assert_eq!(d.direct_input_dependencies(y), vec![u]);
@@ -218,8 +218,28 @@ trait Vr {
     fn info_vr(name: &str) -> u32;
 }
 
-impl<M: legsim_fmi2::Model> Vr for M {
+impl<M: legsim_model::Model> Vr for M {
     fn info_vr(name: &str) -> u32 {
         M::info().value_reference(name).expect("declared")
     }
+}
+
+#[test]
+fn this_builds_platform_folders_are_the_standards_names() {
+    use legsim_import::fmu::{LIBRARY_EXTENSION, PLATFORM, PLATFORM_TUPLE};
+    #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
+    assert_eq!(
+        (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
+        ("linux64", "x86_64-linux", "so")
+    );
+    #[cfg(all(target_os = "linux", target_arch = "aarch64"))]
+    assert_eq!(
+        (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
+        ("aarch64-linux", "aarch64-linux", "so")
+    );
+    #[cfg(all(target_os = "windows", target_arch = "x86_64"))]
+    assert_eq!(
+        (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
+        ("win64", "x86_64-windows", "dll")
+    );
 }
