@@ -4,7 +4,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::InstanceOptions;
+use crate::calls::InstanceOptions;
 use crate::description::ModelDescription;
 use crate::error::ImportError;
 use crate::fmi2::{Instance, Library};

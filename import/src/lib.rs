@@ -11,8 +11,8 @@
 //!
 //! - [`description`]: the one [`ModelDescription`] of both versions (it carries
 //!   `fmiVersion`), read from FMI 2.0 or FMI 3.0 text;
-//! - [`Component`]: the calls a master makes on an instance, one trait with two backends,
-//!   [`fmi2`] and [`fmi3`], where all `unsafe` of the import side lives; their failures are
+//! - [`Component`] ([`calls`]): the calls a master makes on an instance, one trait with two
+//!   backends, [`fmi2`] and [`fmi3`], where all `unsafe` of the import side lives; their failures are
 //!   one [`CallError`] (instance, function, time, status in the function's version, recent
 //!   log) and their FMUs' messages go to one log sink per instance ([`log`]);
 //! - everything else that can fail (opening, unpacking and reading an FMU or its description,
@@ -34,6 +34,7 @@
 #![warn(missing_docs)]
 
 pub mod archive;
+pub mod calls;
 pub mod component;
 pub mod description;
 mod elf;
@@ -45,7 +46,8 @@ mod loading;
 pub mod log;
 pub mod values;
 
-pub use component::{Component, Fmu, Instance, InstanceOptions};
+pub use calls::{Component, InstanceOptions};
+pub use component::{Fmu, Instance};
 pub use description::{
     BaseUnit, CoSimulationCapabilities, Declared, DefaultExperimentInfo, DependencyKind, Dimension,
     ModelDescription, ModelVariable, OutputDependencies, ScalarType, UnitDefinition,

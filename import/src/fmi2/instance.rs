@@ -14,7 +14,7 @@ use legsim_model::Status;
 
 use super::callback::logger_callback;
 use super::library::{Library, null_state};
-use crate::component::{Component, InstanceOptions};
+use crate::calls::{Component, InstanceOptions};
 use crate::error::{CallError, ImportError, c_string};
 use crate::log::{LogLine, LogSink, status_from_raw};
 

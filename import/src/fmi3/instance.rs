@@ -9,7 +9,7 @@ use std::sync::Arc;
 use legsim_model::Status;
 
 use super::library::{GetFn, Library, SetFn, StatusFn};
-use crate::component::Component;
+use crate::calls::Component;
 use crate::error::{CallError, ImportError, c_string};
 use crate::log::{LogLine, LogSink, c_text, status_from_raw};
 use crate::values::Values;
