@@ -6,13 +6,10 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
+/// The jump index above which finding 5 calls a switch abrupt (defined with the index).
+pub use super::summary::JUMP_THRESHOLD;
 use super::summary::SetSummary;
 
-/// Jump index (see `summary::Jump`) above which a torque change across a switch counts as
-/// abrupt: the switch does at once what the torque around it does in 2 % of the gait cycle.
-/// Smooth normative human ankle moments (Schwartz 2008, all five speeds) stay at or below 0.69 at
-/// 13 % and 40 % (see the summary tests): a margin of about three.
-pub const JUMP_THRESHOLD: f64 = 2.0;
 /// Mean early-swing torque (63-75 %) beyond which the ankle is being driven, not just carried:
 /// about 2 % of the stance peak torque of the tuned sets.
 pub const EARLY_SWING_MIN_NM: f64 = 0.5;

@@ -111,6 +111,12 @@ pub struct CommandedTorque {
     pub jump_heel_off: Jump,
 }
 
+/// Jump index ([`Jump`]) above which a torque change across a switch counts as abrupt (the
+/// findings' threshold): the switch does at once what the torque around it does in 2 % of the
+/// gait cycle. Smooth normative human ankle moments (Schwartz 2008, all five speeds) stay at or
+/// below 0.69 at 13 % and 40 % (see the tests): a margin of about three.
+pub const JUMP_THRESHOLD: f64 = 2.0;
+
 /// Torque change across an equilibrium switch beyond the local trend, in units of the local
 /// per-% change: "the switch does at once what the torque otherwise does in `index` % of the
 /// cycle".
@@ -519,7 +525,6 @@ mod normative {
     /// The threshold of finding 5 must not call a smooth human moment abrupt.
     #[test]
     fn smooth_human_moments_stay_below_the_jump_threshold() {
-        use crate::findings::JUMP_THRESHOLD;
         for speed in ["VerySlow", "Slow", "Free", "Fast", "VeryFast"] {
             let moment = ankle_moment(speed);
             for percent in [13.0, 40.0] {
