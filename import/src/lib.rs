@@ -12,9 +12,9 @@
 //! - [`description`]: the one [`ModelDescription`] of both versions (it carries
 //!   `fmiVersion`), read from FMI 2.0 or FMI 3.0 text;
 //! - [`Component`] ([`calls`]): the calls a master makes on an instance, one trait with two
-//!   backends, [`fmi2`] and [`fmi3`], where all `unsafe` of the import side lives; their failures are
-//!   one [`CallError`] (instance, function, time, status in the function's version, recent
-//!   log) and their FMUs' messages go to one log sink per instance ([`log`]);
+//!   backends, [`fmi2`] and [`fmi3`], where all `unsafe` of the import side lives; their
+//!   failures are one [`CallError`] (instance, function, time, status in the function's
+//!   version, recent log) and their FMUs' messages go to one log sink per instance ([`log`]);
 //! - everything else that can fail (opening, unpacking and reading an FMU or its description,
 //!   loading its binary, instantiating) returns the one [`ImportError`].
 //!
