@@ -427,15 +427,19 @@ mod tests {
     #[test]
     fn an_empty_file_is_an_error_not_a_panic() {
         let header = "x\nendheader\ntime\tankle_angle_r\tankle_angle_r_moment\n";
-        let mut o = OpenSimOptions::default();
-        o.events = Some(vec![0.0, 1.0]);
+        let o = OpenSimOptions {
+            events: Some(vec![0.0, 1.0]),
+            ..OpenSimOptions::default()
+        };
         assert!(read(header, Joint::Ankle, &o).is_err());
     }
 
     #[test]
     fn events_replace_the_force_and_errors_name_what_is_missing() {
-        let mut o = OpenSimOptions::default();
-        o.events = Some(vec![0.0, 1.2, 2.4, 3.6]);
+        let mut o = OpenSimOptions {
+            events: Some(vec![0.0, 1.2, 2.4, 3.6]),
+            ..OpenSimOptions::default()
+        };
         assert!(
             read(&storage(1.0), Joint::Ankle, &o)
                 .unwrap()
@@ -463,8 +467,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("--events"), "{e}");
-        let mut left = OpenSimOptions::default();
-        left.side = Some("l".into());
+        let left = OpenSimOptions {
+            side: Some("l".into()),
+            ..OpenSimOptions::default()
+        };
         let e = read(&storage(1.0), Joint::Ankle, &left)
             .unwrap_err()
             .to_string();
