@@ -1,5 +1,6 @@
 //! Replays the committed fuzz corpora of `fuzz/` (targets `fmi_calls_controller`,
-//! `fmi_calls_plant`, `model_description`) through the same target bodies under plain
+//! `fmi_calls_plant`; `model_description`'s is the importer's, import/tests/fuzz_corpus.rs)
+//! through the same target bodies under plain
 //! `cargo test`: no cargo-fuzz, no nightly. The bodies and the replay loop are included from
 //! `fuzz/src/` by path, so a corpus entry that once crashed the fuzzer fails here too.
 #![cfg(all(
@@ -13,8 +14,6 @@ use std::path::Path;
 mod corpus;
 #[path = "../../fuzz/src/fmi_calls.rs"]
 mod fmi_calls;
-#[path = "../../fuzz/src/model_description.rs"]
-mod model_description;
 
 use corpus::replay;
 
@@ -31,11 +30,6 @@ fn fmi_calls_plant_corpus() {
     replay("fmi_calls_plant", fmi_calls::run::<prosthesis_plant::Plant>);
 }
 
-#[test]
-fn model_description_corpus() {
-    replay("model_description", model_description::model_description);
-}
-
 /// Found by `fmi_calls_plant` (a libFuzzer timeout): `fmi2DoStep` on the plant with a long but
 /// finite communication step runs `ceil(h / max_substep)` internal substeps, saturated at
 /// `u32::MAX` (`fmu-plant/src/integrator.rs` `substeps`, called from `Physics::advance` in
@@ -44,13 +38,14 @@ fn model_description_corpus() {
 /// > 0. The plant now refuses a step that needs more than 1e7 substeps with `fmi2Error`.
 #[test]
 fn plant_do_step_with_a_huge_step_returns_promptly() {
-    use fmi2::slave as s;
-    use fmi2::types::*;
+    use legsim_fmi2::slave as s;
+    use legsim_fmi2::types::*;
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
         // A well-formed run: instantiate, initialize, then one step of 1e6 s.
         let guid =
-            std::ffi::CString::new(fmi2::description::guid::<prosthesis_plant::Plant>()).unwrap();
+            std::ffi::CString::new(legsim_fmi2::description::guid::<prosthesis_plant::Plant>())
+                .unwrap();
         let functions = fmi2CallbackFunctions {
             logger: None,
             allocateMemory: None,

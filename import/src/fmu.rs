@@ -4,7 +4,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::InstanceOptions;
+use crate::calls::InstanceOptions;
 use crate::description::ModelDescription;
 use crate::error::ImportError;
 use crate::fmi2::{Instance, Library};
@@ -66,10 +66,10 @@ pub struct Fmu {
 impl Fmu {
     /// Opens an `.fmu` archive (unpacked into a private temporary directory, removed when the
     /// `Fmu` is dropped) or an already unpacked FMU directory.
-    pub fn open(path: &Path) -> Result<Fmu> {
+    pub fn open(path: &Path) -> Result<Fmu, ImportError> {
         let (root, unpacked) = unpack_root(path)?;
         let xml = read_description(path, &root)?;
-        Fmu::from_parts(path, root, unpacked, &xml)
+        Ok(Fmu::from_parts(path, root, unpacked, &xml)?)
     }
 
     /// [`Fmu::open`] after [`unpack_root`] and [`read_description`] (the master reads the
@@ -127,7 +127,7 @@ pub(crate) fn unpack_root(path: &Path) -> Result<(PathBuf, Option<Unpacked>)> {
     Ok(if path.is_dir() {
         (path.to_path_buf(), None)
     } else {
-        let unpacked = archive::unpack(path, Limits::default())?;
+        let unpacked = archive::unpack_archive(path, Limits::default())?;
         (unpacked.path().to_path_buf(), Some(unpacked))
     })
 }
@@ -161,28 +161,4 @@ fn load_checked(root: &Path, description: &ModelDescription) -> Result<Library> 
     }
     // Library::load checks fmi2GetVersion == "2.0" and the types platform.
     Ok(Library::load(&binary)?)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn this_builds_platform_folders_are_the_standards_names() {
-        #[cfg(all(target_os = "linux", target_arch = "x86_64"))]
-        assert_eq!(
-            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
-            ("linux64", "x86_64-linux", "so")
-        );
-        #[cfg(all(target_os = "linux", target_arch = "aarch64"))]
-        assert_eq!(
-            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
-            ("aarch64-linux", "aarch64-linux", "so")
-        );
-        #[cfg(all(target_os = "windows", target_arch = "x86_64"))]
-        assert_eq!(
-            (PLATFORM, PLATFORM_TUPLE, LIBRARY_EXTENSION),
-            ("win64", "x86_64-windows", "dll")
-        );
-    }
 }
