@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use impedance_controller::{Controller, vr};
-use legsim_fmi2::{Model, VecLogger};
+use legsim_model::{Model, VecLogger};
 
 /// The torque after changing one input at the current point (on a copy).
 fn torque_with(c: &Controller, input: &str, value: f64) -> f64 {

@@ -5,7 +5,7 @@
 mod common;
 
 use common::{H, get, set, set_checked, step, with_set};
-use legsim_fmi2::{Status, VecLogger};
+use legsim_model::{Status, VecLogger};
 
 /// Width used here: 0.04 of the gait cycle (52 ms at the 1.3 s stride).
 const BLEND: f64 = 0.04;
@@ -26,7 +26,7 @@ fn stride(set_name: &str, eq_blend: Option<f64>) -> Vec<(f64, f64)> {
         set(&mut c, "ankle_velocity", 0.15 * w * (w * t).cos()).unwrap();
         set(&mut c, "heel_force", 0.0).unwrap();
         assert_ne!(
-            legsim_fmi2::Model::calculate_values(&mut c, &mut log),
+            legsim_model::Model::calculate_values(&mut c, &mut log),
             Status::Error
         );
         trace.push((get(&c, "phase"), get(&c, "ankle_torque")));

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use legsim_fmi2::{Model, Status, VecLogger};
+use legsim_model::{Model, Status, VecLogger};
 
 #[test]
 fn non_finite_angle_or_velocity_gives_zero_torque_and_warning() {

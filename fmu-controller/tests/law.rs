@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use impedance_controller::law;
-use legsim_fmi2::{Model, Status, VecLogger};
+use legsim_model::{Model, Status, VecLogger};
 
 /// K = alpha (10 + 2 s) + gamma, D = beta (1 + 0.5 s) in stance (s < 0.5); two sections.
 fn simple_controller() -> impedance_controller::Controller {

@@ -5,7 +5,7 @@ use std::fmt::{self, Write};
 
 use impedance_controller::{Controller, paper_set};
 use legsim_fmi2::testing::{CountingAllocator, allocations};
-use legsim_fmi2::{Logger, Model, Status};
+use legsim_model::{Logger, Model, Status};
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;

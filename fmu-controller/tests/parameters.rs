@@ -6,7 +6,7 @@ use std::collections::HashSet;
 
 use common::*;
 use impedance_controller::{Controller, paper_set, vr};
-use legsim_fmi2::{Causality, Model, VarType, Variability};
+use legsim_model::{Causality, Model, VarType, Variability};
 
 fn rejects(name: &str, value: f64) {
     let mut c = initialized();

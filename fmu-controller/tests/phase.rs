@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use legsim_fmi2::{Model, Status, VecLogger};
+use legsim_model::{Model, Status, VecLogger};
 
 fn phase_at(trace: &[(f64, f64)], t: f64) -> f64 {
     trace

@@ -9,7 +9,7 @@ use impedance_controller::state_phase::{
     WINTER_THIGH_AMPLITUDE, WINTER_THIGH_AT_STRIKE, WINTER_THIGH_CENTER, WINTER_THIGH_MEAN,
 };
 use impedance_controller::{Controller, vr};
-use legsim_fmi2::{Model, Status, VecLogger};
+use legsim_model::{Model, Status, VecLogger};
 
 /// Winter's thigh segment angle (rad), frames 28 (heel contact) to 96.
 fn winter_thigh() -> Vec<f64> {

@@ -70,8 +70,8 @@ fn explore_amputee() {
             _ => MASS * SCHWARTZ_SLOW_ANKLE_MOMENT.value_at(sim.get("gait_phase")),
         };
         sim.set("ankle_torque", tau);
-        let status = legsim_fmi2::Model::do_step(&mut sim.plant, sim.time, H, &mut sim.log);
-        if status != legsim_fmi2::Status::Ok {
+        let status = legsim_model::Model::do_step(&mut sim.plant, sim.time, H, &mut sim.log);
+        if status != legsim_model::Status::Ok {
             println!("stopped at {:.3}: {:?}", sim.time, sim.log.messages);
             break;
         }

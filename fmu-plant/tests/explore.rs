@@ -104,7 +104,7 @@ fn explore_walking() {
 #[test]
 #[ignore]
 fn time_one_millisecond_step() {
-    use legsim_fmi2::Model;
+    use legsim_model::Model;
     // WALKER=1: the walker on the VerySlow pattern.
     let walker = [("residual_limb", 1.0), ("gait_pattern", 1.0)];
     let overrides: &[(&str, f64)] = if std::env::var("WALKER").is_ok() {
@@ -113,7 +113,7 @@ fn time_one_millisecond_step() {
         &[]
     };
     let mut sim = Sim::new(overrides);
-    let mut log = legsim_fmi2::VecLogger::default();
+    let mut log = legsim_model::VecLogger::default();
     let mut times = Vec::with_capacity(13_000);
     let mut t = 0.0;
     for _ in 0..13_000 {

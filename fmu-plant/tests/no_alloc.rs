@@ -22,10 +22,10 @@ fn walker_do_step_is_heap_free() {
 /// The neuromuscular amputee (subject = 2): body, units, delays and reflexes every substep.
 #[test]
 fn neuromuscular_subject_do_step_is_heap_free() {
-    use legsim_fmi2::Model;
+    use legsim_model::Model;
     let mut sim = Sim::new(&[("subject", 2.0)]);
     sim.step(1e-3);
-    let mut log = legsim_fmi2::VecLogger::default();
+    let mut log = legsim_model::VecLogger::default();
     let mut plant = sim.plant.clone();
     let before = allocations();
     let mut t = sim.time;
@@ -33,7 +33,7 @@ fn neuromuscular_subject_do_step_is_heap_free() {
         let h = if i % 3 == 0 { 7e-4 } else { 1e-3 };
         assert_eq!(
             plant.do_step(t, h, &mut log),
-            legsim_fmi2::Status::Ok,
+            legsim_model::Status::Ok,
             "{:?}",
             log.messages
         );
@@ -45,17 +45,17 @@ fn neuromuscular_subject_do_step_is_heap_free() {
 }
 
 fn heap_free(overrides: &[(&str, f64)]) {
-    use legsim_fmi2::Model;
+    use legsim_model::Model;
     let mut sim = Sim::new(overrides);
     sim.step(1e-3);
-    let mut log = legsim_fmi2::VecLogger::default();
+    let mut log = legsim_model::VecLogger::default();
     let mut plant = sim.plant.clone();
     let before = allocations();
     let mut t = sim.time;
     for i in 0..1500 {
         // Vary the step size too: any h is split into substeps.
         let h = if i % 3 == 0 { 7e-4 } else { 1e-3 };
-        assert_eq!(plant.do_step(t, h, &mut log), legsim_fmi2::Status::Ok);
+        assert_eq!(plant.do_step(t, h, &mut log), legsim_model::Status::Ok);
         t += h;
     }
     let copy = plant.clone();

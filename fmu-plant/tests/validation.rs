@@ -2,7 +2,7 @@
 mod common;
 
 use common::Sim;
-use legsim_fmi2::{Causality, Model};
+use legsim_model::{Causality, Model};
 use prosthesis_plant::Plant;
 
 const G: f64 = 9.81;
@@ -404,7 +404,7 @@ fn state_round_trips_through_serde_and_clone() {
     let json = serde_json::to_string(&sim.plant).unwrap();
     let mut restored: Plant = serde_json::from_str(&json).unwrap();
     let mut cloned = sim.plant.clone();
-    let mut log = legsim_fmi2::VecLogger::default();
+    let mut log = legsim_model::VecLogger::default();
     let t = sim.time;
     sim.step(1e-3);
     restored.do_step(t, 1e-3, &mut log);

@@ -8,7 +8,7 @@ mod common;
 
 use common::Sim;
 use impedance_controller::Controller;
-use legsim_fmi2::{Model, VecLogger};
+use legsim_model::{Model, VecLogger};
 
 const H: f64 = 1e-3;
 const BW: f64 = 68.0 * 9.81;
@@ -304,7 +304,7 @@ fn closed_loop_changing(
     c.setup_experiment(0.0, None);
     assert_ne!(
         c.exit_initialization_mode(&mut log),
-        legsim_fmi2::Status::Error
+        legsim_model::Status::Error
     );
     let n = (seconds / H).round() as usize;
     let mut rows = Vec::with_capacity(n);
@@ -322,12 +322,12 @@ fn closed_loop_changing(
         // What the FMI layer does after a set of the inputs, before fmi2DoStep.
         assert_ne!(
             c.calculate_values_inputs_only(&mut log),
-            legsim_fmi2::Status::Error
+            legsim_model::Status::Error
         );
         plant.set("ankle_torque", torque);
         assert_ne!(
             c.do_step(t, H, &mut log),
-            legsim_fmi2::Status::Error,
+            legsim_model::Status::Error,
             "{:?}",
             log.messages
         );

@@ -16,7 +16,7 @@ use std::ffi::{CStr, CString, c_int};
 use legsim_fmi2::slave as s;
 use legsim_fmi2::testing::LogRecorder;
 use legsim_fmi2::types::*;
-use legsim_fmi2::{Causality, Model, VarType};
+use legsim_model::{Causality, Model, VarType};
 
 /// Bytes consumed front to back; zeros once exhausted.
 pub struct Bytes<'a>(&'a [u8]);

@@ -75,7 +75,7 @@
 //! assert_eq!(gain.k, 2.0);
 //! ```
 //!
-//! The export shells turn any `M: Model` into an FMU: `fmi2::export_fmi2!` (FMI 2.0) and
+//! The export shells turn any `M: Model` into an FMU: `legsim_fmi2::export_fmi2!` (FMI 2.0) and
 //! `legsim_fmi3::export_fmi3!` (FMI 3.0).
 
 #![warn(missing_docs)]

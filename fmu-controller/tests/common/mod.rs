@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use impedance_controller::{Controller, paper_set};
-use legsim_fmi2::{Model, Status, VecLogger};
+use legsim_model::{Model, Status, VecLogger};
 
 pub const H: f64 = 0.001;
 

@@ -1,7 +1,7 @@
 //! A minimal master for the plant through the `Model` trait, as the FMI layer drives it.
 #![allow(dead_code)]
 
-use legsim_fmi2::{Model, VecLogger};
+use legsim_model::{Model, VecLogger};
 use prosthesis_plant::Plant;
 
 pub struct Sim {
@@ -29,7 +29,7 @@ impl Sim {
         plant.setup_experiment(0.0, None);
         assert_eq!(
             plant.exit_initialization_mode(&mut log),
-            legsim_fmi2::Status::Ok
+            legsim_model::Status::Ok
         );
         Sim {
             plant,
@@ -57,13 +57,13 @@ impl Sim {
             .unwrap();
         assert_eq!(
             self.plant.calculate_values(&mut self.log),
-            legsim_fmi2::Status::Ok
+            legsim_model::Status::Ok
         );
     }
 
     pub fn step(&mut self, h: f64) {
         let status = self.plant.do_step(self.time, h, &mut self.log);
-        assert_eq!(status, legsim_fmi2::Status::Ok, "{:?}", self.log.messages);
+        assert_eq!(status, legsim_model::Status::Ok, "{:?}", self.log.messages);
         self.time += h;
     }
 
