@@ -33,6 +33,8 @@ mod stages;
 mod step_control;
 
 pub use assignments::{check_assignments, check_assignments_with};
+// The kinds of value a variable takes, which the override typing (crate::params) shares.
+pub(crate) use buffers::{Kind, element_count, kind_of};
 pub use experiment::{
     MAX_STEPS, MIN_RELATIVE_STEP, MIN_STEP, STEP_FROM_OPTION, STEP_FROM_RULE, check_experiment,
     check_options,
@@ -67,8 +69,9 @@ pub struct RunOptions {
     /// The communication step, s; `None`: the SSD's DefaultExperiment (or OSP
     /// baseStepSize), else the FMUs'.
     pub step: Option<f64>,
-    /// `INSTANCE.NAME=VALUE` (or `SYSTEM_PARAMETER=VALUE`) overrides.
-    pub params: Vec<String>,
+    /// `INSTANCE.NAME=VALUE` (or `SYSTEM_PARAMETER=VALUE`) overrides, set after the bindings
+    /// in order (a later one wins).
+    pub params: Vec<crate::params::ParamOverride>,
     /// The ParameterSet name to apply where an element has one (crate README "Parameter
     /// sets"); `None`: every binding the SSD writes, in document order.
     pub parameter_set: Option<String>,

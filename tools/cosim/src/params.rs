@@ -7,16 +7,29 @@ use anyhow::{Result, bail};
 
 use crate::ssp::{ConnectorKind, ParameterBinding, ParameterValue, SystemStructure};
 
+mod overrides;
+
+pub use overrides::{Given, ParamOverride, last_of, parse_all, settable_variable, typed_value};
+
 /// One value to set in one instance, with where it came from (for error messages).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assignment {
+    /// The component whose variable is set.
     pub instance: String,
+    /// The variable, by the system's name.
     pub variable: String,
-    pub value: ParameterValue,
+    /// A binding's value or a `--param` text, typed against the variable when it is set.
+    pub value: Given,
+    /// Where it came from: the binding, or the option and its text (`--param a.b=1`).
     pub origin: String,
-    /// For `--param`: the value exactly as written after `=`, which a String variable takes
-    /// verbatim (`value` is its reading as a number or Boolean where it is one).
-    pub raw: Option<String>,
+}
+
+impl Assignment {
+    /// Whether a command line's override gave it (a binding's parameter can be skipped on a
+    /// substitute FMU that lacks it; an override never is).
+    pub fn is_override(&self) -> bool {
+        matches!(self.value, Given::Override(_))
+    }
 }
 
 /// The bindings that apply on one element. By default every binding the SSD writes on it, in
@@ -137,9 +150,8 @@ pub fn binding_assignments(system: &SystemStructure, set: Option<&str>) -> Resul
                 out.push(Assignment {
                     instance,
                     variable,
-                    value: value.clone(),
+                    value: Given::Binding(value.clone()),
                     origin: origin.clone(),
-                    raw: None,
                 });
             }
         }
@@ -151,28 +163,13 @@ pub fn binding_assignments(system: &SystemStructure, set: Option<&str>) -> Resul
                 out.push(Assignment {
                     instance: component.name.clone(),
                     variable: name,
-                    value,
+                    value: Given::Binding(value),
                     origin: origin.clone(),
-                    raw: None,
                 });
             }
         }
     }
     Ok(out)
-}
-
-/// Parses a `--param` value: kept as text-derived Real/Integer/Boolean, typed later against
-/// the variable.
-fn parse_override_value(text: &str) -> ParameterValue {
-    let t = text.trim();
-    match t {
-        "true" => ParameterValue::Boolean(true),
-        "false" => ParameterValue::Boolean(false),
-        _ => match t.parse::<f64>() {
-            Ok(v) => ParameterValue::Real(v),
-            Err(_) => ParameterValue::String(t.to_string()),
-        },
-    }
 }
 
 /// The assignments of `--param NAME=VALUE` arguments. `NAME` is `INSTANCE.VARIABLE`, or the
@@ -181,7 +178,7 @@ fn parse_override_value(text: &str) -> ParameterValue {
 pub fn override_assignments(
     system: &SystemStructure,
     set: Option<&str>,
-    overrides: &[String],
+    overrides: &[ParamOverride],
 ) -> Result<Vec<Assignment>> {
     override_assignments_as(system, set, overrides, "--param")
 }
@@ -191,21 +188,16 @@ pub fn override_assignments(
 pub fn override_assignments_as(
     system: &SystemStructure,
     set: Option<&str>,
-    overrides: &[String],
+    overrides: &[ParamOverride],
     option: &str,
 ) -> Result<Vec<Assignment>> {
     let mut out = Vec::new();
-    for text in overrides {
-        let Some((name, value)) = text.split_once('=') else {
-            bail!("{option} {text:?}: expected INSTANCE.NAME=VALUE");
-        };
-        let raw = value.to_string();
-        let (name, value) = (name.trim(), parse_override_value(value));
-        let origin = format!("{option} {text}");
+    for o in overrides {
+        let name = o.target();
         let targets = override_targets(system, set, name);
         if targets.is_empty() {
             bail!(
-                "{option} {text:?}: {name:?} is neither INSTANCE.NAME of a component ({}) nor a system-level parameter",
+                "{option} {o}: {name:?} is neither INSTANCE.NAME of a component ({}) nor a system-level parameter",
                 system
                     .components
                     .iter()
@@ -214,13 +206,13 @@ pub fn override_assignments_as(
                     .join(", ")
             );
         }
+        let origin = format!("{option} {o}");
         for (instance, variable) in targets {
             out.push(Assignment {
                 instance,
                 variable,
-                value: value.clone(),
+                value: Given::Override(o.clone()),
                 origin: origin.clone(),
-                raw: Some(raw.clone()),
             });
         }
     }
@@ -328,11 +320,11 @@ mod tests {
         let default = binding_assignments(&s, None).unwrap();
         let k0: Vec<_> = default.iter().filter(|a| a.variable == "k[0]").collect();
         assert_eq!(k0.len(), 1);
-        assert_eq!(k0[0].value, ParameterValue::Real(2.0));
+        assert_eq!(k0[0].value, Given::Binding(ParameterValue::Real(2.0)));
         let a = binding_assignments(&s, Some("A_tuned")).unwrap();
         let k0: Vec<_> = a.iter().filter(|a| a.variable == "k[0]").collect();
         assert_eq!(k0.len(), 1);
-        assert_eq!(k0[0].value, ParameterValue::Real(1.0));
+        assert_eq!(k0[0].value, Given::Binding(ParameterValue::Real(1.0)));
         // The system's gait binding has no alternative named A_tuned: it still applies.
         assert_eq!(
             a.iter().filter(|a| a.variable == "stride_period").count(),
@@ -348,7 +340,8 @@ mod tests {
             .filter(|a| a.variable == "k[0]")
             .map(|a| a.value)
             .collect();
-        assert_eq!(k0, [ParameterValue::Real(2.0), ParameterValue::Real(1.0)]);
+        let ssv = |v| Given::Binding(ParameterValue::Real(v));
+        assert_eq!(k0, [ssv(2.0), ssv(1.0)]);
     }
 
     #[test]
@@ -360,13 +353,18 @@ mod tests {
             .filter(|a| a.variable == "stride_period")
             .collect();
         assert_eq!(periods.len(), 2);
-        let o = override_assignments(&s, None, &["stride_period=1.1".into()]).unwrap();
+        let given = |t: &str| vec![t.parse::<ParamOverride>().unwrap()];
+        let o = override_assignments(&s, None, &given("stride_period=1.1")).unwrap();
         let targets: Vec<_> = o
             .iter()
             .map(|a| format!("{}.{}", a.instance, a.variable))
             .collect();
         assert_eq!(targets, ["controller.stride_period", "plant.stride_period"]);
-        assert!(override_assignments(&s, None, &["nobody.x=1".into()]).is_err());
-        assert!(override_assignments(&s, None, &["controller.k[1]=3".into()]).is_ok());
+        let why = override_assignments(&s, None, &given("nobody.x=1")).unwrap_err();
+        assert!(
+            why.to_string()
+                .starts_with("--param nobody.x=1: \"nobody.x\" is neither")
+        );
+        assert!(override_assignments(&s, None, &given("controller.k[1]=3")).is_ok());
     }
 }

@@ -22,8 +22,8 @@ fn run_with(mode: i32, fail_time: f64, h: f64) -> (String, Vec<f64>, String) {
     let csv = dir.path().join("out.csv");
     let options = RunOptions {
         params: vec![
-            format!("bad.mode={mode}"),
-            format!("bad.fail_time={fail_time}"),
+            format!("bad.mode={mode}").parse().unwrap(),
+            format!("bad.fail_time={fail_time}").parse().unwrap(),
         ],
         step: Some(h),
         ..RunOptions::default()
@@ -132,7 +132,7 @@ fn no_fault_runs_to_the_end() {
     let dir = system();
     let csv = dir.path().join("ok.csv");
     let options = RunOptions {
-        params: vec!["bad.mode=0".into()],
+        params: vec!["bad.mode=0".parse().unwrap()],
         step: Some(0.5),
         ..RunOptions::default()
     };

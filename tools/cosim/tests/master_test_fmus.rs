@@ -70,7 +70,7 @@ fn run_system(
 fn loop_options(coupling: Coupling) -> RunOptions {
     RunOptions {
         coupling,
-        params: vec!["gain.g=0.5".into(), "gain.b=1".into()],
+        params: vec!["gain.g=0.5".parse().unwrap(), "gain.b=1".parse().unwrap()],
         ..RunOptions::default()
     }
 }
@@ -166,19 +166,19 @@ fn unknown_parameters_and_columns_are_named_in_the_error() {
     let dir = harness::system_dir(&FMUS, LOOP, EXPERIMENT);
     let package = Package::open(dir.path()).unwrap();
     let bad = RunOptions {
-        params: vec!["gain.nope=1".into()],
+        params: vec!["gain.nope=1".parse().unwrap()],
         ..RunOptions::default()
     };
     let e = format!("{:#}", run(&package, &bad, Vec::new()).unwrap_err());
     assert!(e.contains("gain.nope"), "{e}");
     let bad = RunOptions {
-        params: vec!["nobody.g=1".into()],
+        params: vec!["nobody.g=1".parse().unwrap()],
         ..RunOptions::default()
     };
     let e = format!("{:#}", run(&package, &bad, Vec::new()).unwrap_err());
     assert!(e.contains("nobody.g"), "{e}");
     let bad = RunOptions {
-        params: vec!["ode.x=1".into()],
+        params: vec!["ode.x=1".parse().unwrap()],
         ..RunOptions::default()
     };
     let e = format!("{:#}", run(&package, &bad, Vec::new()).unwrap_err());
@@ -247,7 +247,7 @@ fn parameter_sets_select_by_name_and_system_parameters_fan_out() {
     };
     assert_eq!(first(high), (3.0, 0.75, 0.75));
     let overridden = RunOptions {
-        params: vec!["tau=0.25".into(), "gain.g=7".into()],
+        params: vec!["tau=0.25".parse().unwrap(), "gain.g=7".parse().unwrap()],
         ..RunOptions::default()
     };
     assert_eq!(first(overridden), (7.0, 0.25, 0.25));
@@ -294,7 +294,10 @@ fn parameter_sets_select_by_name_and_system_parameters_fan_out() {
 fn run_faulty(mode: i32) -> (String, Table) {
     let dir = harness::system_dir(&FMUS, harness::FAULTY_SYSTEM, EXPERIMENT);
     let options = RunOptions {
-        params: vec![format!("bad.mode={mode}"), "bad.fail_time=0.5".into()],
+        params: vec![
+            format!("bad.mode={mode}").parse().unwrap(),
+            "bad.fail_time=0.5".parse().unwrap(),
+        ],
         step: Some(0.1),
         ..RunOptions::default()
     };

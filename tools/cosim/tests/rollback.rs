@@ -72,13 +72,15 @@ fn run_system(path: &Path, options: &RunOptions) -> (anyhow::Result<RunSummary>,
 fn discarding(max_step: f64, fail_time: f64, step: f64, coupling: Coupling) -> RunOptions {
     RunOptions {
         params: vec![
-            "ode.T=0.5".into(),
-            "ode.x0=0.25".into(),
-            "gain.g=0.5".into(),
-            "gain.b=1".into(),
-            format!("bad.mode={}", fault::DISCARD_LONG_STEPS),
-            format!("bad.max_step={max_step}"),
-            format!("bad.fail_time={fail_time}"),
+            "ode.T=0.5".parse().unwrap(),
+            "ode.x0=0.25".parse().unwrap(),
+            "gain.g=0.5".parse().unwrap(),
+            "gain.b=1".parse().unwrap(),
+            format!("bad.mode={}", fault::DISCARD_LONG_STEPS)
+                .parse()
+                .unwrap(),
+            format!("bad.max_step={max_step}").parse().unwrap(),
+            format!("bad.fail_time={fail_time}").parse().unwrap(),
         ],
         step: Some(step),
         coupling,

@@ -48,10 +48,10 @@ fn rejections_restores_and_substeps_allocate_nothing() {
         stop_time: Some(stop),
         step: Some(0.1),
         params: vec![
-            "ode.T=0.5".into(),
-            "ode.x0=0.25".into(),
-            "gain.g=0.5".into(),
-            "gain.b=1".into(),
+            "ode.T=0.5".parse().unwrap(),
+            "ode.x0=0.25".parse().unwrap(),
+            "gain.g=0.5".parse().unwrap(),
+            "gain.b=1".parse().unwrap(),
         ],
         rollback: Some(Rollback {
             coupling_tolerance: Some(1e-3),

@@ -47,7 +47,7 @@ fn a_string_output_feeds_a_string_input_and_is_recorded_quoted() {
             "b.message".into(),
             "b.length".into(),
         ]),
-        params: vec!["a.label=x".into()],
+        params: vec!["a.label=x".parse().unwrap()],
         ..RunOptions::default()
     };
     let csv = run_system(&dir, &options).unwrap();
@@ -102,7 +102,7 @@ fn a_number_for_a_string_and_a_string_to_a_real_are_refused_by_name() {
 fn a_text_with_a_nul_byte_is_refused_before_the_fmu_sees_it() {
     let dir = system(r#"<ssv:String value=""/>"#, "");
     let options = RunOptions {
-        params: vec!["a.label=x\0y".into()],
+        params: vec!["a.label=x\0y".parse().unwrap()],
         ..RunOptions::default()
     };
     let e = format!("{:#}", run_system(&dir, &options).unwrap_err());

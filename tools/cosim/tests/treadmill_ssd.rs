@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use legsim_cosim::params::{binding_assignments, override_assignments};
+use legsim_cosim::params::{Given, binding_assignments, override_assignments};
 use legsim_cosim::ssp::{Parameter, ParameterValue};
 use legsim_cosim::{Package, SetFile, pack_with_sets};
 
@@ -114,13 +114,13 @@ fn the_treadmill_system_packs_and_reads_back() {
         .map(|a| (a.instance.as_str(), a.value.clone()))
         .collect();
     // The system's stride (B's subject's) to both FMUs, then the subject's own file's.
-    let b_stride = ParameterValue::Real(1.5946666666666667);
+    let b_stride = Given::Binding(ParameterValue::Real(1.5946666666666667));
     assert_eq!(
         periods,
         [
             ("controller", b_stride.clone()),
             ("plant", b_stride.clone()),
-            ("plant", ParameterValue::Real(3.0))
+            ("plant", Given::Binding(ParameterValue::Real(3.0)))
         ]
     );
     for name in SETS {
@@ -128,7 +128,8 @@ fn the_treadmill_system_packs_and_reads_back() {
         let k0: Vec<_> = chosen.iter().filter(|a| a.variable == "k[0]").collect();
         assert_eq!(k0.len(), 1, "{name}");
         let i = SETS.iter().position(|n| *n == name).unwrap();
-        assert_eq!(k0[0].value, ParameterValue::Real(i as f64), "{name}");
+        let ssv = Given::Binding(ParameterValue::Real(i as f64));
+        assert_eq!(k0[0].value, ssv, "{name}");
         // A tuned set brings its subject; an optimised one keeps B's.
         let subject: Vec<_> = chosen
             .iter()
@@ -138,13 +139,14 @@ fn the_treadmill_system_packs_and_reads_back() {
         let j = SUBJECTS.iter().position(|n| *n == name).unwrap_or(1);
         assert_eq!(
             subject[0].value,
-            ParameterValue::Real(10.0 + j as f64),
+            Given::Binding(ParameterValue::Real(10.0 + j as f64)),
             "{name}"
         );
         // The system's stride period applies whatever the set, before the components'.
         let system = chosen.iter().filter(|a| a.variable == "stride_period");
         assert_eq!(system.count(), 3, "{name}");
     }
-    let o = override_assignments(s, Some("A_tuned"), &["stride_period=1.2".into()]).unwrap();
+    let o =
+        override_assignments(s, Some("A_tuned"), &["stride_period=1.2".parse().unwrap()]).unwrap();
     assert_eq!(o.len(), 2);
 }

@@ -26,7 +26,7 @@ pub struct Analysis {
     /// The gait cycle of each paper set with the adapted subject.
     pub adapted_cycles: BTreeMap<String, GaitCycle>,
     /// The normative speed group the report compares with.
-    pub group: legsim_gait::normative::SpeedGroup,
+    pub walk: report::NormativeWalk,
     /// The results of the runs the OpenSim files and the stride animations show
     /// ([`Analysis::animated`]), as their CSVs hold them.
     pub(crate) tables: BTreeMap<String, Table>,
@@ -103,7 +103,7 @@ pub fn analyse(options: &DemoOptions) -> Result<Analysis> {
         walks: runs.walks,
         cycles: runs.cycles,
         adapted_cycles: runs.adapted_cycles,
-        group: report::normative_group(&options.params),
+        walk: report::normative_walk(&options.params)?,
         tables: runs.tables,
     })
 }
@@ -158,7 +158,7 @@ pub(crate) fn analyse_runs(
         reports: BTreeMap::new(),
         tables: BTreeMap::new(),
     };
-    let group = report::normative_group(&options.params);
+    let group = report::normative_walk(&options.params)?.group;
     for run in simulate::runs(options)? {
         let Some(table) = tables.remove(&run.name) else {
             continue;

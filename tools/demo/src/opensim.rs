@@ -61,7 +61,7 @@ enum Exported {
 }
 
 impl Exported {
-    fn of(instance: &str, params: &[String]) -> Result<Exported> {
+    fn of(instance: &str, params: &[legsim_cosim::params::ParamOverride]) -> Result<Exported> {
         let plant = crate::plant_params::configured_plant(instance, params)?;
         Ok(match plant.amputee() {
             Some(a) => Exported::WholeBody(Box::new(a.walker().subject.body)),
@@ -117,7 +117,12 @@ impl Written {
 /// (`INSTANCE.socket_compression`); `params` are the run's `INSTANCE.NAME=VALUE` overrides, of
 /// which the plant's configure the model (the subject, body mass and height, segment
 /// overrides).
-pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> Result<Written> {
+pub fn export_run(
+    results: &Path,
+    params: &[legsim_cosim::params::ParamOverride],
+    dir: &Path,
+    stem: &str,
+) -> Result<Written> {
     export_table(&Table::read_csv(results)?, results, params, dir, stem)
 }
 
@@ -125,7 +130,7 @@ pub fn export_run(results: &Path, params: &[String], dir: &Path, stem: &str) -> 
 pub fn export_table(
     table: &Table,
     results: &Path,
-    params: &[String],
+    params: &[legsim_cosim::params::ParamOverride],
     dir: &Path,
     stem: &str,
 ) -> Result<Written> {
@@ -167,7 +172,10 @@ pub fn export_table(
 /// the columns `header` lacks, `None` if it has them all: the demo skips the export
 /// of results without them (a foreign or older CSV with `--from-csv`), as it skips their
 /// animations.
-pub fn missing_output(header: &[String], params: &[String]) -> Result<Option<String>> {
+pub fn missing_output(
+    header: &[String],
+    params: &[legsim_cosim::params::ParamOverride],
+) -> Result<Option<String>> {
     let Some(instance) = plant_instances(header).next() else {
         return Ok(Some("INSTANCE.socket_compression".into()));
     };
@@ -334,7 +342,13 @@ mod tests {
     fn writes_the_model_the_motion_in_degrees_and_the_loads() {
         let dir = tempfile::tempdir().unwrap();
         let csv = results_csv(dir.path());
-        let w = export_run(&csv, &["plant.body_mass=80".into()], dir.path(), "A").unwrap();
+        let w = export_run(
+            &csv,
+            &["plant.body_mass=80".parse().unwrap()],
+            dir.path(),
+            "A",
+        )
+        .unwrap();
         let motion = Storage::parse(&std::fs::read_to_string(&w.motion).unwrap()).unwrap();
         assert!(motion.in_degrees);
         let hip = motion.column("hip_flexion_r").unwrap();
@@ -372,7 +386,7 @@ mod tests {
         }
         let csv = dir.path().join("results.csv");
         std::fs::write(&csv, text).unwrap();
-        let params = ["plant.subject=2".to_owned()];
+        let params = ["plant.subject=2".parse().unwrap()];
         assert_eq!(missing_output(&header(&csv), &params).unwrap(), None);
         let w = export_run(&csv, &params, dir.path(), "A").unwrap();
         let motion = Storage::parse(&std::fs::read_to_string(&w.motion).unwrap()).unwrap();

@@ -19,7 +19,7 @@ pub struct DemoOptions {
     /// Only the paper's sets, not the variants with the features beyond the paper.
     pub paper_only: bool,
     /// Every run's `INSTANCE.NAME=VALUE` overrides, after the protocol's own.
-    pub params: Vec<String>,
+    pub params: Vec<legsim_cosim::params::ParamOverride>,
     /// Another lab's controller FMU in the treadmill's `controller`, under its name mapping
     /// (`--controller`, `legsim_cosim::Substitute`); `None`: the package's own.
     pub controller: Option<legsim_cosim::Substitute>,

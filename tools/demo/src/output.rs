@@ -44,7 +44,7 @@ impl Analysis {
         let _ = write!(
             text,
             "\n{}\n{}{}",
-            report::table(report_rows, self.group),
+            report::table(report_rows, self.walk.group),
             if neuromuscular {
                 "findings at first exposure:\n"
             } else {
@@ -76,7 +76,7 @@ impl Analysis {
         write_summary(&written.summary, options, self)?;
         export::write_gait_cycle_csv(&written.gait_cycle_csv, &self.cycles)?;
         let normative = Some(plot::Normative {
-            group: report::normative_group(&options.params),
+            group: self.walk.group,
             body_mass: BODY_MASS,
         });
         let exposure = (!self.adapted.is_empty()).then_some("first exposure");
@@ -250,7 +250,7 @@ pub(crate) struct Metadata<'a> {
     jump_index: &'static str,
     jump_threshold: f64,
     /// Every run's parameters beyond the protocol (`--param`), in order.
-    params: Vec<String>,
+    params: Vec<legsim_cosim::params::ParamOverride>,
     /// The subject and the normative gait of each run's `plant_report`.
     normative_reference: report::NormativeReference,
     /// The package the runs were simulated from (absent with existing results).
@@ -323,7 +323,7 @@ pub(crate) fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analy
                          either side, m = their median",
             jump_threshold: findings::JUMP_THRESHOLD,
             params: options.params.clone(),
-            normative_reference: report::normative_reference(analysis.group),
+            normative_reference: report::normative_reference(analysis.walk),
             package: package_used(&options.results)?,
             controller: options.controller.as_ref(),
         },

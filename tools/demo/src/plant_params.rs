@@ -1,21 +1,27 @@
-//! A ProsthesisPlant configured from a run's `--param INSTANCE.NAME=VALUE` list, in-process:
-//! the geometry and masses that the OpenSim export and the demo's animations describe are then
-//! those of the run's plant.
+//! A ProsthesisPlant configured from a run's `--param` overrides, in-process: the geometry and
+//! masses that the OpenSim export and the demo's animations describe, and the gait pattern and
+//! belt speed the normative comparison follows, are then those of the run's plant. Each
+//! override is typed against the plant's own modelDescription (the one `--param` reading of
+//! `legsim_cosim::params`), so a value the master would refuse is refused here the same way.
+
+use std::sync::OnceLock;
 
 use anyhow::{Context, Result, anyhow, bail};
 use fmi2::{Causality, Logger, Model, Status};
+use legsim_cosim::params::{Given, ParamOverride, last_of, typed_value};
+use legsim_import::{ModelDescription, ModelVariable, Value};
 use prosthesis_plant::Plant;
 
-/// A plant with every `INSTANCE.NAME=VALUE` of `params` that names a plant parameter of
-/// `instance` set (the others do not move the chain), configured as at initialisation.
-pub fn configured_plant(instance: &str, params: &[String]) -> Result<Plant> {
+/// A plant with every override of `params` that names a plant parameter of `instance` set
+/// (the others do not move the chain), configured as at initialisation.
+pub fn configured_plant(instance: &str, params: &[ParamOverride]) -> Result<Plant> {
     let mut plant = Plant::new(None);
     for param in params {
-        let Some((name, value)) = assignment(instance, param) else {
+        let Some(name) = param.name_in(instance) else {
             continue;
         };
-        if is_plant_parameter(name) {
-            let value = parse_value(value).with_context(|| format!("--param {param}"))?;
+        if let Some(var) = plant_parameter(name)? {
+            let value = number(param, var).with_context(|| format!("--param {param}"))?;
             set_plant_parameter(&mut plant, name, value)
                 .with_context(|| format!("--param {param}"))?;
         }
@@ -37,29 +43,53 @@ pub fn value_of(plant: &Plant, name: &str) -> Option<f64> {
         .map(|vr| (info.variables[vr as usize].get)(plant))
 }
 
-/// `INSTANCE.NAME=VALUE` as (`NAME`, `VALUE`); `None` for another instance's parameter.
-fn assignment<'a>(instance: &str, param: &'a str) -> Option<(&'a str, &'a str)> {
-    let (target, value) = param.split_once('=')?;
-    let name = target.trim().strip_prefix(instance)?.strip_prefix('.')?;
-    Some((name, value.trim()))
+/// The value the last override of `plant.name` in `params` gives, typed by the plant's
+/// variable; `None` when no override sets it.
+pub fn overridden(params: &[ParamOverride], name: &str) -> Result<Option<f64>> {
+    let Some(param) = last_of(params, "plant", name) else {
+        return Ok(None);
+    };
+    let var = description()?
+        .variable(name)
+        .with_context(|| format!("--param {param}: the plant has no variable {name}"))?;
+    number(param, var)
+        .with_context(|| format!("--param {param}"))
+        .map(Some)
 }
 
-fn is_plant_parameter(name: &str) -> bool {
+/// The ProsthesisPlant's modelDescription, as its FMU ships it (written once per process).
+fn description() -> Result<&'static ModelDescription> {
+    static DESCRIPTION: OnceLock<Result<ModelDescription, String>> = OnceLock::new();
+    DESCRIPTION
+        .get_or_init(|| {
+            ModelDescription::parse(&fmi2::description::model_description_xml::<Plant>())
+                .map_err(|e| format!("the plant's modelDescription: {e}"))
+        })
+        .as_ref()
+        .map_err(|e| anyhow!("{e}"))
+}
+
+/// The plant's settable parameter `name`, if it is one (an output or a constant is not).
+fn plant_parameter(name: &str) -> Result<Option<&'static ModelVariable>> {
     let info = <Plant as Model>::info();
-    info.value_reference(name).is_some_and(|vr| {
+    let settable = info.value_reference(name).is_some_and(|vr| {
         let v = &info.variables[vr as usize];
         v.causality == Causality::Parameter && v.set.is_some()
+    });
+    Ok(if settable {
+        description()?.variable(name)
+    } else {
+        None
     })
 }
 
-/// A parameter's value as `legsim run` takes it: a number, or an FMI Boolean's `true`/`false`.
-fn parse_value(text: &str) -> Result<f64> {
-    match text {
-        "true" => Ok(1.0),
-        "false" => Ok(0.0),
-        _ => text
-            .parse()
-            .with_context(|| format!("`{text}` is not a number")),
+/// `param`'s value for the plant's variable `var` as the model carries it (an Integer or a
+/// Boolean as a whole f64).
+fn number(param: &ParamOverride, var: &ModelVariable) -> Result<f64> {
+    let values = typed_value(&Given::Override(param.clone()), var, description()?)?;
+    match values.get(0) {
+        Value::Number(v) => Ok(v),
+        _ => bail!("the plant's {} is not a number", var.name),
     }
 }
 
@@ -85,17 +115,37 @@ impl Logger for QuietLogger {
 mod tests {
     use super::*;
 
+    fn given(texts: &[&str]) -> Vec<ParamOverride> {
+        legsim_cosim::params::parse_all(texts.iter().copied(), "--param").unwrap()
+    }
+
     #[test]
     fn only_the_instance_s_plant_parameters_are_set() {
-        let params = [
-            "plant.body_mass=80".to_owned(),
-            "controller.k[0]=5".to_owned(),
-            "plantx.body_mass=90".to_owned(),
-            "plant.ankle_angle=1".to_owned(),
-        ];
+        let params = given(&[
+            "plant.body_mass=80",
+            "controller.k[0]=5",
+            "plantx.body_mass=90",
+            "plant.ankle_angle=1",
+        ]);
         let plant = configured_plant("plant", &params).unwrap();
         assert_eq!(value_of(&plant, "body_mass"), Some(80.0));
-        let e = configured_plant("plant", &["plant.body_mass=heavy".to_owned()]).unwrap_err();
+        let e = configured_plant("plant", &given(&["plant.body_mass=heavy"])).unwrap_err();
         assert!(format!("{e:#}").contains("heavy"), "{e:#}");
+    }
+
+    #[test]
+    fn an_override_is_typed_by_the_plant_s_variable() {
+        let params = given(&[
+            "plant.subject=2",
+            "plant.subject=1.0",
+            "plant.variability=true",
+        ]);
+        assert_eq!(overridden(&params, "subject").unwrap(), Some(1.0));
+        assert_eq!(overridden(&params, "variability").unwrap(), Some(1.0));
+        assert_eq!(overridden(&params, "gait_pattern").unwrap(), None);
+        let e = overridden(&given(&["plant.subject=1.5"]), "subject").unwrap_err();
+        assert!(format!("{e:#}").contains("1.5 is not an Integer"), "{e:#}");
+        let e = configured_plant("plant", &given(&["plant.belt_speed=true"])).unwrap_err();
+        assert!(format!("{e:#}").contains("\"true\" is not a Real"), "{e:#}");
     }
 }

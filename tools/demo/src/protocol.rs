@@ -8,6 +8,7 @@
 //! own `--param` (which win), each with where it comes from, so that an output can record the
 //! protocol in full.
 
+use legsim_cosim::params::ParamOverride;
 use legsim_cosim::ssp::SystemStructure;
 
 use super::{BELT_SPEED, BODY_HEIGHT, BODY_MASS, STEP, STRIDE_PERIOD};
@@ -25,7 +26,7 @@ pub const CLOSING_MARGIN: f64 = 0.05;
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Applied {
     /// `INSTANCE.NAME=VALUE`.
-    pub assignment: String,
+    pub assignment: ParamOverride,
     /// Where the value comes from.
     pub source: &'static str,
 }
@@ -49,39 +50,39 @@ impl Protocol {
 
     /// The overrides of every run, in order.
     pub fn params(&self) -> Vec<Applied> {
-        let p = |assignment: String, source| Applied { assignment, source };
+        let p = |assignment: ParamOverride, source| Applied { assignment, source };
         vec![
             p(
-                format!("controller.stride_period={}", self.stride_period),
+                ParamOverride::new("controller.stride_period", self.stride_period),
                 "the paper's stride period (the subject's own when synchronised)",
             ),
             p(
-                format!("plant.stride_period={}", self.stride_period),
+                ParamOverride::new("plant.stride_period", self.stride_period),
                 "the controller's stride period: the plant's gait runs at it",
             ),
             p(
-                format!("plant.belt_speed={BELT_SPEED}"),
+                ParamOverride::new("plant.belt_speed", BELT_SPEED),
                 "the paper's belt speed (data/paper_parameter_sets.json experiment)",
             ),
             p(
-                format!("plant.body_mass={BODY_MASS}"),
+                ParamOverride::new("plant.body_mass", BODY_MASS),
                 "the paper's subject (experiment.subject_mass_kg)",
             ),
             p(
-                format!("plant.body_height={BODY_HEIGHT}"),
+                ParamOverride::new("plant.body_height", BODY_HEIGHT),
                 "the paper's subject (experiment.subject_height_m)",
             ),
             // Seeded: the same run every time, so that the mean +- SD bands over the analysed
             // strides mean what the paper's do.
             p(
-                "plant.variability=1".to_owned(),
+                ParamOverride::new("plant.variability", 1),
                 "stride-to-stride variability, seeded",
             ),
         ]
     }
 
     /// The assignments of [`Protocol::params`].
-    pub fn assignments(&self) -> Vec<String> {
+    pub fn assignments(&self) -> Vec<ParamOverride> {
         self.params().into_iter().map(|a| a.assignment).collect()
     }
 
@@ -117,8 +118,9 @@ mod tests {
         let p = Protocol::PAPER;
         assert!((p.stop_time() - 20.05 * 1.3).abs() < 1e-12);
         let a = p.assignments();
-        assert!(a.contains(&"plant.variability=1".to_owned()));
-        assert!(a.contains(&"controller.stride_period=1.3".to_owned()));
+        let has = |text: &str| a.iter().any(|o| o.as_str() == text);
+        assert!(has("plant.variability=1"));
+        assert!(has("controller.stride_period=1.3"));
         assert!(p.params().iter().all(|x| !x.source.is_empty()));
     }
 }

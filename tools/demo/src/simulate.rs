@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
+use legsim_cosim::params::ParamOverride;
 use legsim_cosim::{Coupling, RunOptions};
 use legsim_gait::Table;
 use serde::Serialize;
@@ -27,7 +28,7 @@ pub struct Run {
     /// How the subject meets the set.
     pub exposure: Exposure,
     /// `INSTANCE.NAME=VALUE` beyond the protocol: a variant's parameter, the adapted gains.
-    pub extra: Vec<String>,
+    pub extra: Vec<ParamOverride>,
     /// The variant ([`crate::beyond::VARIANTS`]) the run is, if it is one.
     pub variant: Option<&'static str>,
 }
@@ -52,14 +53,16 @@ pub fn runs(options: &DemoOptions) -> Result<Vec<Run>> {
         Vec::new()
     } else {
         variants_of(&options.sets)
-            .map(|v| Run {
-                name: v.name.to_owned(),
-                set: v.set.to_owned(),
-                exposure: Exposure::FirstExposure,
-                extra: vec![v.param.to_owned()],
-                variant: Some(v.name),
+            .map(|v| {
+                Ok(Run {
+                    name: v.name.to_owned(),
+                    set: v.set.to_owned(),
+                    exposure: Exposure::FirstExposure,
+                    extra: vec![v.param.parse().map_err(anyhow::Error::msg)?],
+                    variant: Some(v.name),
+                })
             })
-            .collect()
+            .collect::<Result<_>>()?
     };
     let mut runs = Vec::new();
     for group in [sets, variants] {
@@ -172,8 +175,8 @@ fn run_options(
     set: &str,
     strides: usize,
     stride_period: f64,
-    extra: &[String],
-    user: &[String],
+    extra: &[ParamOverride],
+    user: &[ParamOverride],
     controller: Option<&legsim_cosim::Substitute>,
 ) -> RunOptions {
     let mut params = subject_params(user);
@@ -205,20 +208,20 @@ fn run_options(
 /// set (`resources/subject/`), so each is given in full: the neuromuscular subject at first
 /// exposure (its gains found with the ideal ankle) at the substep its gains were found with; a
 /// user's `plant.subject` (after these) selects the others at the plant's own substep.
-pub fn subject_params(user: &[String]) -> Vec<String> {
+pub fn subject_params(user: &[ParamOverride]) -> Vec<ParamOverride> {
     if subject::subject_code(user).ok() == Some(subject::NEUROMUSCULAR) {
         let mut params = vec![
-            format!("plant.subject={}", subject::NEUROMUSCULAR),
-            format!("plant.max_substep={}", subject::SUBSTEP),
+            ParamOverride::new("plant.subject", subject::NEUROMUSCULAR),
+            ParamOverride::new("plant.max_substep", subject::SUBSTEP),
         ];
         params.extend(subject::gain_params(
             &neuromuscular_subject::gains::amputee(),
         ));
         params
     } else {
-        vec![format!(
-            "plant.max_substep={}",
-            prosthesis_plant::parameters::Parameters::DEFAULT.max_substep
+        vec![ParamOverride::new(
+            "plant.max_substep",
+            prosthesis_plant::parameters::Parameters::DEFAULT.max_substep,
         )]
     }
 }
@@ -227,10 +230,10 @@ pub fn subject_params(user: &[String]) -> Vec<String> {
 /// post-processing rebuilds it (the stride figures, the OpenSim export): the protocol's body,
 /// the subject's parameters ([`subject_params`], which follow the demo's default subject), the
 /// user's. A run's own overrides (a set's, the adapted gains) do not change the body's build.
-pub fn plant_config(user: &[String]) -> Vec<String> {
+pub fn plant_config(user: &[ParamOverride]) -> Vec<ParamOverride> {
     let mut params = vec![
-        format!("plant.body_mass={}", crate::BODY_MASS),
-        format!("plant.body_height={}", crate::BODY_HEIGHT),
+        ParamOverride::new("plant.body_mass", crate::BODY_MASS),
+        ParamOverride::new("plant.body_height", crate::BODY_HEIGHT),
     ];
     params.extend(subject_params(user));
     params.extend(user.iter().cloned());
@@ -314,7 +317,8 @@ fn simulate(
     } else if run.exposure == Exposure::Adapted {
         " adapted".to_owned()
     } else {
-        format!(" with {}", run.extra.join(" "))
+        let texts: Vec<&str> = run.extra.iter().map(ParamOverride::as_str).collect();
+        format!(" with {}", texts.join(" "))
     };
     eprintln!(
         "legsim demo: {name}: set {}{with}, {strides} strides of {stride_period:.3} s -> {}",
@@ -362,35 +366,32 @@ fn simulate(
 mod tests {
     use super::*;
 
+    fn overrides(texts: &[&str]) -> Vec<ParamOverride> {
+        legsim_cosim::params::parse_all(texts.iter().copied(), "--param").unwrap()
+    }
+
     #[test]
     fn options_follow_the_paper_protocol() {
-        let user = vec!["plant.residual_limb=0".to_owned()];
-        let extra = vec!["controller.eq_blend=0.04".to_owned()];
+        let user = overrides(&["plant.residual_limb=0"]);
+        let extra = overrides(&["controller.eq_blend=0.04"]);
         let options = run_options("B", 20, STRIDE_PERIOD, &extra, &user, None);
         assert_eq!(options.params.last(), Some(&user[0]));
+        let has = |p: &str| options.params.iter().any(|x| x.as_str() == p);
         assert_eq!(options.parameter_set.as_deref(), Some("B_tuned"));
         let stop = options.stop_time.unwrap();
         assert!(stop > 26.0 && stop < 26.0 + STRIDE_PERIOD);
         assert_eq!(options.step, Some(0.001));
-        assert!(options.params.contains(&"plant.belt_speed=0.7".to_string()));
-        assert!(options.params.contains(&"plant.body_mass=68".to_string()));
-        assert!(
-            options
-                .params
-                .contains(&"plant.body_height=1.7".to_string())
-        );
+        assert!(has("plant.belt_speed=0.7"));
+        assert!(has("plant.body_mass=68"));
+        assert!(has("plant.body_height=1.7"));
         assert_eq!(options.coupling, Coupling::Jacobi);
-        assert!(
-            options
-                .params
-                .contains(&"controller.eq_blend=0.04".to_string())
-        );
+        assert!(has("controller.eq_blend=0.04"));
     }
 
     #[test]
     fn the_neuromuscular_subject_runs_at_its_substep_and_the_others_at_the_plants() {
-        let has = |o: &RunOptions, p: &str| o.params.iter().any(|x| x == p);
-        let nm = run_options("A", 20, 1.6, &[], &["plant.subject=2".to_owned()], None);
+        let has = |o: &RunOptions, p: &str| o.params.iter().any(|x| x.as_str() == p);
+        let nm = run_options("A", 20, 1.6, &[], &overrides(&["plant.subject=2"]), None);
         assert!(has(&nm, "plant.subject=2") && has(&nm, "plant.max_substep=0.00025"));
         assert!(has(&nm, "controller.stride_period=1.6") && has(&nm, "plant.stride_period=1.6"));
         // At first exposure: the gains found with the ideal ankle, not treadmill.ssp's adapted.
@@ -399,7 +400,7 @@ mod tests {
             &nm,
             &format!("plant.gain_sol_force={}", first.sol_force)
         ));
-        let prescribed = run_options("A", 20, 1.3, &[], &["plant.subject=0".to_owned()], None);
+        let prescribed = run_options("A", 20, 1.3, &[], &overrides(&["plant.subject=0"]), None);
         assert!(has(&prescribed, "plant.max_substep=0.0002"));
         assert!(!has(&prescribed, "plant.subject=2"));
     }
@@ -422,7 +423,7 @@ mod tests {
         // the walk, and any run of a package the demo did not pack (`--ssp`).
         assert_eq!(stride(&options, "B"), None);
         let mut with_param = options.clone();
-        with_param.params = vec!["plant.belt_speed=0.8".into()];
+        with_param.params = overrides(&["plant.belt_speed=0.8"]);
         assert_eq!(stride(&with_param, "B_adapted"), None);
         let mut given = options.clone();
         given.results = crate::Results::Simulate {
@@ -449,7 +450,7 @@ mod tests {
     fn adapted_runs_come_with_the_neuromuscular_subject_only() {
         let mut options = DemoOptions::paper("out".into());
         options.paper_only = true;
-        options.params = vec!["plant.subject=2".into()];
+        options.params = overrides(&["plant.subject=2"]);
         let names = |o: &DemoOptions| -> Vec<String> {
             runs(o).unwrap().into_iter().map(|r| r.name).collect()
         };
@@ -476,7 +477,7 @@ mod tests {
         options.params = vec![];
         assert_eq!(names(&options).len(), 8);
         for other in ["plant.subject=0", "plant.subject=1"] {
-            options.params = vec![other.to_owned()];
+            options.params = overrides(&[other]);
             assert_eq!(names(&options), ["A", "B", "C", "D"]);
         }
     }

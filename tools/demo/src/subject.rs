@@ -29,6 +29,7 @@
 //! parameter, 0): a system that loads it alone, a sweep or a tuning runs that.
 
 use anyhow::{Result, bail};
+use legsim_cosim::params::ParamOverride;
 use legsim_gait::{Columns, Table};
 
 use crate::simulate::{RunRecord, StrideSource};
@@ -56,19 +57,20 @@ pub use legsim_subject::walk::WARM_UP_STRIDES;
 /// The body's substep with the neuromuscular subject (s): `legsim subject`'s walks'.
 pub const SUBSTEP: f64 = prosthesis_plant::amputee::GAINS_SUBSTEP;
 
-/// The subject of the runs: the last `plant.subject=N` of `params`, else [`DEFAULT_SUBJECT`].
-pub fn subject_code(params: &[String]) -> Result<i64> {
-    let Some(value) = params
-        .iter()
-        .rev()
-        .find_map(|p| p.strip_prefix("plant.subject="))
-    else {
+/// The subject of the runs: the plant's `subject` as the last override of it in `params`
+/// sets it (typed by the plant's variable), else [`DEFAULT_SUBJECT`].
+pub fn subject_code(params: &[ParamOverride]) -> Result<i64> {
+    let Some(code) = crate::plant_params::overridden(params, "subject")? else {
         return Ok(DEFAULT_SUBJECT);
     };
-    match value.trim().parse::<f64>() {
-        Ok(v) if v.fract() == 0.0 && (0.0..=2.0).contains(&v) => Ok(v as i64),
-        _ => bail!("--param plant.subject={value}: the plant's subject is 0, 1 or 2"),
+    if !(0.0..=2.0).contains(&code) {
+        let given = legsim_cosim::params::last_of(params, "plant", "subject");
+        bail!(
+            "--param {}: the plant's subject is 0, 1 or 2",
+            given.map_or("plant.subject", ParamOverride::as_str)
+        );
     }
+    Ok(code as i64)
 }
 
 /// How the subject meets the set.
@@ -95,16 +97,16 @@ const ADAPTED_SUFFIX: &str = "_adapted";
 
 /// The adapted gains of `set` as the plant's parameters (`plant.gain_<name>=value`); `None`
 /// for a set without committed adapted gains.
-pub fn adapted_params(set: &str) -> Option<Vec<String>> {
+pub fn adapted_params(set: &str) -> Option<Vec<ParamOverride>> {
     neuromuscular_subject::gains::adapted_to(set).map(|g| gain_params(&g))
 }
 
 /// `gains` as the plant's `gain_<name>` parameters (shortest round-trip decimals).
-pub fn gain_params(gains: &Gains) -> Vec<String> {
+pub fn gain_params(gains: &Gains) -> Vec<ParamOverride> {
     Gains::PARAMETER_NAMES
         .iter()
         .zip(gains.values())
-        .map(|(name, value)| format!("plant.{name}={value}"))
+        .map(|(name, value)| ParamOverride::new(&format!("plant.{name}"), value))
         .collect()
 }
 
@@ -235,14 +237,27 @@ mod tests {
     #[test]
     fn the_subject_is_the_last_override_or_the_default() {
         assert_eq!(subject_code(&[]).unwrap(), DEFAULT_SUBJECT);
-        let params = ["plant.subject=2", "plant.subject=0"].map(str::to_owned);
-        assert_eq!(subject_code(&params).unwrap(), 0);
-        let bad = ["plant.subject=3".to_owned()];
+        let given = |texts: &[&str]| {
+            legsim_cosim::params::parse_all(texts.iter().copied(), "--param").unwrap()
+        };
+        assert_eq!(
+            subject_code(&given(&["plant.subject=2", "plant.subject=0"])).unwrap(),
+            0
+        );
+        let why = subject_code(&given(&["plant.subject=3"]))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            why,
+            "--param plant.subject=3: the plant's subject is 0, 1 or 2"
+        );
+        let why = format!(
+            "{:#}",
+            subject_code(&given(&["plant.subject=one"])).unwrap_err()
+        );
         assert!(
-            subject_code(&bad)
-                .unwrap_err()
-                .to_string()
-                .contains("0, 1 or 2")
+            why.contains("--param plant.subject=one") && why.contains("Integer"),
+            "{why}"
         );
     }
 
@@ -264,7 +279,7 @@ mod tests {
             let params = adapted_params(set).unwrap();
             assert_eq!(params.len(), neuromuscular_subject::reflex::COUNT);
             assert!(
-                params[0].starts_with("plant.gain_sol_force="),
+                params[0].as_str().starts_with("plant.gain_sol_force="),
                 "{}",
                 params[0]
             );

@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use serde::Deserialize;
 
-use crate::controller::{ParamAssignment, parse_param, ssv_assignments};
+use crate::controller::{ParamAssignment, override_assignment, ssv_assignments};
 use crate::mapping::NameMapping;
 use crate::runtime::{Coupling, DEFAULT_COUPLING, OverrunPolicy};
 use crate::safety::{SafeMode, SafetyConfig, SensorRanges};
+use legsim_cosim::params::{Given, ParamOverride};
 
 /// Most periods a run with a `--duration` may take: 116 days at 1 kHz, so that a typo or a
 /// huge value cannot make an as-fast-as-possible run that never ends.
@@ -56,9 +57,10 @@ pub struct DeviceArgs {
     /// Controller parameters from an .ssv file (applied before --param).
     #[arg(long, value_name = "FILE.ssv")]
     pub parameters: Option<PathBuf>,
-    /// A controller parameter NAME=VALUE (repeatable).
+    /// A controller parameter NAME=VALUE (or controller.NAME=VALUE, as `legsim run` names it;
+    /// repeatable), typed by the variable's declared type as `legsim run --param` types it.
     #[arg(long = "param", value_name = "NAME=VALUE")]
-    pub param: Vec<String>,
+    pub param: Vec<ParamOverride>,
     /// Another lab's controller: a TOML file of `contract_name = "FMU_NAME"` lines naming its
     /// variables for the contract's signals and parameters (README, "Another lab's controller").
     #[arg(long, value_name = "FILE.toml")]
@@ -69,9 +71,9 @@ pub struct DeviceArgs {
     /// SIL plant parameters from an .ssv file.
     #[arg(long, value_name = "FILE.ssv")]
     pub plant_parameters: Option<PathBuf>,
-    /// A SIL plant parameter NAME=VALUE (repeatable).
+    /// A SIL plant parameter NAME=VALUE (or plant.NAME=VALUE; repeatable), typed as --param.
     #[arg(long = "plant-param", value_name = "NAME=VALUE")]
-    pub plant_param: Vec<String>,
+    pub plant_param: Vec<ParamOverride>,
     /// Loop rate in Hz [default: 1000]; the FMUs' communication step is 1/rate.
     #[arg(long, value_name = "HZ")]
     pub rate: Option<f64>,
@@ -244,7 +246,7 @@ fn table_assignments(table: &toml::Table, origin: &str) -> Result<Vec<ParamAssig
             };
             Ok(ParamAssignment {
                 name: name.clone(),
-                value,
+                value: Given::Binding(value),
                 origin: origin.to_string(),
             })
         })
@@ -350,7 +352,7 @@ impl Settings {
             &format!("{origin} [param]"),
         )?);
         for p in &args.param {
-            params.push(parse_param(p, "--param")?);
+            params.push(override_assignment(p, "controller", "--param"));
         }
         let mapping = Self::mapping(args, &file, &origin, rel(file.mapping.clone()))?;
         let mut plant_params = Vec::new();
@@ -367,7 +369,7 @@ impl Settings {
             &format!("{origin} [plant-param]"),
         )?);
         for p in &args.plant_param {
-            plant_params.push(parse_param(p, "--plant-param")?);
+            plant_params.push(override_assignment(p, "plant", "--plant-param"));
         }
 
         let as_fast_as_possible =

@@ -4,11 +4,12 @@ use legsim_import::Component;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use fmi2::{Causality, Variability};
-use legsim_cosim::ssp::{ParameterValue, parse_ssv};
+use fmi2::Causality;
+use legsim_cosim::params::{Given, ParamOverride, settable_variable, typed_value};
+use legsim_cosim::ssp::parse_ssv;
 use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
-use legsim_import::{InstanceOptions, ScalarType};
+use legsim_import::{InstanceOptions, ModelVariable, ScalarType, Value};
 
 use crate::mapping::{NameMapping, Resolved};
 
@@ -24,8 +25,12 @@ const CONNECTED: [&str; 8] = [
 /// One named parameter value, from an .ssv, the TOML config or `--param`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamAssignment {
+    /// The FMU's variable (or a contract name the mapping maps).
     pub name: String,
-    pub value: ParameterValue,
+    /// A typed value of the file, or a `--param` text (typed against the variable, as the
+    /// co-simulation master types it).
+    pub value: Given,
+    /// Where it came from: the file, or the option and its text.
     pub origin: String,
 }
 
@@ -44,42 +49,28 @@ pub fn ssv_assignments(path: &Path, prefix: &str) -> Result<Vec<ParamAssignment>
                 .strip_prefix(&format!("{prefix}."))
                 .map(str::to_string)
                 .unwrap_or(p.name),
-            value: p.value,
+            value: Given::Binding(p.value),
             origin: path.display().to_string(),
         })
         .collect())
 }
 
-/// Parses `NAME=VALUE` (a number, `true` or `false`).
-pub fn parse_param(text: &str, origin: &str) -> Result<ParamAssignment> {
-    let (name, value) = text
-        .split_once('=')
-        .ok_or_else(|| anyhow!("{origin} {text:?}: expected NAME=VALUE"))?;
-    let value = value.trim();
-    let value = match value {
-        "true" => ParameterValue::Boolean(true),
-        "false" => ParameterValue::Boolean(false),
-        v => match v.parse::<i64>() {
-            Ok(i) => ParameterValue::Integer(i),
-            Err(_) => ParameterValue::Real(
-                v.parse::<f64>()
-                    .map_err(|_| anyhow!("{origin} {text:?}: {v:?} is not a number"))?,
-            ),
-        },
-    };
-    Ok(ParamAssignment {
-        name: name.trim().to_string(),
-        value,
-        origin: origin.to_string(),
-    })
+/// The `option` override `o` on the device's instance `instance`: its target is the FMU's
+/// variable `NAME`, or `INSTANCE.NAME` as `legsim run` names it in the treadmill.
+pub fn override_assignment(o: &ParamOverride, instance: &str, option: &str) -> ParamAssignment {
+    ParamAssignment {
+        name: o.name_in(instance).unwrap_or(o.target()).to_owned(),
+        value: Given::Override(o.clone()),
+        origin: format!("{option} {o}"),
+    }
 }
 
-fn as_f64(v: &ParameterValue) -> Option<f64> {
-    match v {
-        ParameterValue::Real(r) => Some(*r),
-        ParameterValue::Integer(i) => Some(*i as f64),
-        ParameterValue::Boolean(b) => Some(f64::from(u8::from(*b))),
-        ParameterValue::String(_) => None,
+/// `a`'s value for the FMU's variable `var`, as a number (what the device's FMI 2.0 calls
+/// and a mapping's scale take); a String is refused.
+fn number(a: &ParamAssignment, var: &ModelVariable, fmu: &Fmu) -> Result<f64> {
+    match typed_value(&a.value, var, &fmu.description)?.get(0) {
+        Value::Number(v) => Ok(v),
+        _ => bail!("String parameters are not supported by the device"),
     }
 }
 
@@ -96,37 +87,24 @@ pub fn apply(
         .parameter(&fmu.description, &a.name)
         .with_context(context)?
     {
-        return apply_mapped(instance, a, &target).with_context(context);
+        let var = fmu
+            .description
+            .variable(&target.name)
+            .with_context(|| format!("{}: {} is no variable", context(), target.name))?;
+        let v = number(a, var, fmu).with_context(context)?;
+        return apply_mapped(instance, v, &target).with_context(context);
     }
-    let var = fmu.description.variable(&a.name).ok_or_else(|| {
-        anyhow!(
-            "{}: {} has no such variable",
-            context(),
-            fmu.model_identifier()
-        )
-    })?;
-    if !matches!(var.causality, Causality::Parameter | Causality::Input)
-        || var.variability == Variability::Constant
-    {
-        bail!("{}: not a settable parameter", context());
-    }
-    let v = as_f64(&a.value).ok_or_else(|| anyhow!("{}: not a number", context()))?;
+    let name = instance.name().to_owned();
+    let var = settable_variable(&fmu.description, &name, &a.name, &a.name)
+        .with_context(|| a.origin.clone())?;
+    let context = || format!("{}: {name}.{}", a.origin, a.name);
+    let v = number(a, var, fmu).with_context(context)?;
     let vr = [var.value_reference];
     match var.scalar_type {
         ScalarType::Real => instance.set_real(&vr, &[v]),
-        ScalarType::Integer | ScalarType::Enumeration => {
-            if v.fract() != 0.0 || v.abs() > f64::from(i32::MAX) {
-                bail!("{}: {v} is not an Integer", context());
-            }
-            instance.set_integer(&vr, &[v as i32])
-        }
-        ScalarType::Boolean => {
-            if v != 0.0 && v != 1.0 {
-                bail!("{}: {v} is not a Boolean", context());
-            }
-            instance.set_boolean(&vr, &[i32::from(v == 1.0)])
-        }
-        ScalarType::String => bail!("{}: String parameters are not supported", context()),
+        // The typing checked that it is whole and in range, and 0 or 1 for a Boolean.
+        ScalarType::Integer | ScalarType::Enumeration => instance.set_integer(&vr, &[v as i32]),
+        ScalarType::Boolean => instance.set_boolean(&vr, &[i32::from(v == 1.0)]),
         other => bail!(
             "{}: {} parameters are not supported",
             context(),
@@ -137,10 +115,9 @@ pub fn apply(
     .with_context(context)
 }
 
-/// Sets a mapped parameter: `value * scale` on the FMU's variable (Real or Integer, as the
+/// Sets a mapped parameter: `v * scale` on the FMU's variable (Real or Integer, as the
 /// mapping checked).
-fn apply_mapped(instance: &mut Instance, a: &ParamAssignment, target: &Resolved) -> Result<()> {
-    let v = as_f64(&a.value).ok_or_else(|| anyhow!("not a number"))?;
+fn apply_mapped(instance: &mut Instance, v: f64, target: &Resolved) -> Result<()> {
     let vr = [target.value_reference];
     let scaled = v * target.scale;
     match target.scalar_type {

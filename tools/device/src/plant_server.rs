@@ -13,7 +13,7 @@ use anyhow::{Context, Result, bail};
 use fmi2::Causality;
 
 use crate::controller::{
-    ParamAssignment, open_and_initialize, parse_param, real_vrs, ssv_assignments,
+    ParamAssignment, open_and_initialize, override_assignment, real_vrs, ssv_assignments,
 };
 use crate::protocol::{COMMAND_FRAME_LEN, CommandFrame, HELLO, SensorFrame};
 use crate::transport::require_loopback;
@@ -34,9 +34,10 @@ pub struct PlantServerArgs {
     /// Plant parameters from an .ssv file.
     #[arg(long, value_name = "FILE.ssv")]
     pub plant_parameters: Option<PathBuf>,
-    /// A plant parameter NAME=VALUE (repeatable).
+    /// A plant parameter NAME=VALUE (or plant.NAME=VALUE; repeatable), typed by the variable's
+    /// declared type as `legsim run --param` types it.
     #[arg(long = "plant-param", value_name = "NAME=VALUE")]
-    pub plant_param: Vec<String>,
+    pub plant_param: Vec<legsim_cosim::params::ParamOverride>,
     /// Stop answering after this many steps (the process stays; for watchdog tests).
     #[arg(long, value_name = "N")]
     pub stop_after: Option<u64>,
@@ -58,7 +59,7 @@ pub fn run(args: PlantServerArgs) -> Result<()> {
         assignments.extend(ssv_assignments(p, "plant")?);
     }
     for p in &args.plant_param {
-        assignments.push(parse_param(p, "--plant-param")?);
+        assignments.push(override_assignment(p, "plant", "--plant-param"));
     }
     let (fmu, mut plant) = open_and_initialize(&args.plant, "plant", &assignments, args.echo_log)?;
     let outputs = real_vrs(&fmu, crate::controller::INPUTS, Causality::Output)?;

@@ -41,7 +41,7 @@ fn run_reported(dir: &Path, name: &str, args: DeviceArgs) -> (PathBuf, legsim_de
         duration: Some(3.0),
         rate: Some(1000.0),
         log: Some(log.clone()),
-        param: PARAMS.map(String::from).into(),
+        param: PARAMS.map(|p| p.parse().unwrap()).into(),
         ..args
     };
     let (stop, reset) = flags();

@@ -347,7 +347,7 @@ fn parameters_from_an_ssv_reach_the_controller() {
     assert!(rows.iter().any(|r| r[tau].abs() == 5.0));
 
     let mut args = sil_args();
-    args.param = vec!["no_such_parameter=1".into()];
+    args.param = vec!["no_such_parameter=1".parse().unwrap()];
     let (stop, reset) = flags();
     let err = legsim_device::run_with(&settings(&args), stop, reset).unwrap_err();
     assert!(format!("{err:#}").contains("no_such_parameter"), "{err:#}");

@@ -45,12 +45,8 @@ pub struct Args {
     /// needed.
     #[arg(long, value_name = "FILE.ssp", conflicts_with_all = ["no_build", "from_csv"])]
     pub ssp: Option<PathBuf>,
-    /// Override a parameter of every run, INSTANCE.NAME=VALUE (repeatable), after the
-    /// protocol's own (e.g. `--param plant.residual_limb=1` for the held walker;
-    /// `--param plant.subject=2` for the neuromuscular amputee, each set then at first exposure
-    /// and adapted, the controller's stride period synchronised with the subject's by a warm-up).
-    #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
-    pub params: Vec<String>,
+    #[command(flatten)]
+    pub params: crate::run::ParamArgs,
     #[command(flatten)]
     pub partner: crate::run::PartnerArgs,
 }
@@ -74,7 +70,7 @@ impl Args {
                 }
             },
             paper_only: self.paper_only,
-            params: self.params.clone(),
+            params: self.params.params.clone(),
             controller: self.partner.substitute()?,
         })
     }

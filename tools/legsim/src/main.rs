@@ -12,6 +12,7 @@ mod package;
 mod plant_server;
 mod protocol;
 mod run;
+mod run_args;
 mod subject;
 mod sweep;
 mod tune;

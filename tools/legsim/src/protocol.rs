@@ -3,6 +3,7 @@
 //! sweep point or a tuned set runs what the demo runs; `none` runs the system's own defaults.
 
 use anyhow::Result;
+use legsim_cosim::params::{ParamOverride, last_of};
 use legsim_cosim::{Package, RunOptions};
 use legsim_demo::protocol::{self, Protocol};
 
@@ -46,11 +47,11 @@ pub fn apply(
     // controller's parameters has not: they run the prescribed limb (not treadmill.ssp's
     // subject adapted to set B) unless the user names a subject, whose parameters then follow
     // the demo's.
-    let named_subject = base.params.iter().any(|p| p.starts_with("plant.subject="));
+    let named_subject = last_of(&base.params, "plant", "subject").is_some();
     let mut params = if named_subject {
         legsim_demo::simulate::subject_params(&base.params)
     } else {
-        let prescribed = ["plant.subject=0".to_owned()];
+        let prescribed = [ParamOverride::new("plant.subject", 0)];
         let mut params = prescribed.to_vec();
         params.extend(legsim_demo::simulate::subject_params(&prescribed));
         params

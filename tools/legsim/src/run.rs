@@ -6,26 +6,15 @@ use std::path::{Path, PathBuf};
 use legsim_cosim::output::Paths;
 use legsim_cosim::{Coupling, Package, Rollback, RunOptions};
 
+pub use crate::run_args::ParamArgs;
+
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The system: an .ssp archive, an unpacked SSP directory or a SystemStructure.ssd; or one
     /// FMU (.fmu, or an unpacked FMU directory) run alone on its DefaultExperiment.
     pub system: PathBuf,
-    /// Stop time in s (default: the SSD's DefaultExperiment).
-    #[arg(long)]
-    pub stop_time: Option<f64>,
-    /// Communication step in s (default: the SSD's OSP baseStepSize, else the FMUs'
-    /// DefaultExperiment stepSize, else fmpy's rule: a round step that cuts the run into 500 to
-    /// 1000 steps, e.g. 0.002 s for 1 s).
-    #[arg(long)]
-    pub step: Option<f64>,
-    /// Override a parameter: INSTANCE.NAME=VALUE, or a system-level parameter NAME=VALUE; for
-    /// one FMU run alone NAME=VALUE is its variable NAME.
-    #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
-    pub params: Vec<String>,
-    /// Apply the parameter bindings whose ssv:ParameterSet has this name.
-    #[arg(long, value_name = "NAME")]
-    pub parameter_set: Option<String>,
+    #[command(flatten)]
+    pub run: crate::run_args::RunArgs,
     /// Columns to record, INSTANCE.VARIABLE separated by commas (default: every output); an
     /// FMI 3.0 array `NAME` records every element, `NAME[i,j]` one (indices from 1).
     #[arg(long, value_name = "A.B,C.D")]
@@ -60,8 +49,6 @@ pub struct Args {
     /// connection between different quantities.
     #[arg(long)]
     pub no_unit_conversion: bool,
-    #[command(flatten)]
-    pub partner: PartnerArgs,
 }
 
 /// Another lab's controller FMU in the system's `controller` (tools/cosim/README.md, "Another
@@ -142,17 +129,13 @@ const CONTRACT_SIGNALS: [&str; 5] = [
 
 fn options(args: &Args) -> anyhow::Result<RunOptions> {
     Ok(RunOptions {
-        stop_time: args.stop_time,
-        step: args.step,
-        params: args.params.clone(),
-        parameter_set: args.parameter_set.clone(),
         record: args.record.as_deref().map(record_columns),
         coupling: args.coupling,
         progress: true,
         echo_log: args.verbose,
         rollback: rollback(args),
         keep_units: args.no_unit_conversion,
-        substitute: args.partner.substitute()?,
+        ..args.run.batch_options()?
     })
 }
 
@@ -200,7 +183,7 @@ fn opensim_stem(out: &Path) -> String {
 fn run_paths(args: &Args) -> Paths {
     let mut paths = Paths::new();
     paths.input("the system", &args.system);
-    args.partner.inputs(&mut paths);
+    args.run.partner.inputs(&mut paths);
     let Some(out) = &args.out else {
         return paths;
     };
@@ -253,7 +236,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     if let (Some(dir), Some(out)) = (&args.opensim, &args.out) {
-        let w = legsim_demo::opensim::export_run(out, &args.params, dir, &opensim_stem(out))?;
+        let params = &args.run.params.params;
+        let w = legsim_demo::opensim::export_run(out, params, dir, &opensim_stem(out))?;
         eprintln!(
             "legsim run: OpenSim model {}, motion {}, ground reaction {} ({})",
             w.model.display(),

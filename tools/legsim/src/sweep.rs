@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use legsim_cosim::output::Paths;
-use legsim_cosim::{Coupling, RunOptions};
 use legsim_sweep::plot::{SweepTable, plot};
 use legsim_sweep::{Grid, Metric, Shard, Sweep, merge, runs::abbreviate};
 
@@ -15,7 +14,7 @@ pub struct Args {
     #[command(subcommand)]
     pub command: Option<SweepCommand>,
     #[command(flatten)]
-    pub run: RunArgs,
+    pub run: SweepArgs,
 }
 
 #[derive(clap::Subcommand, Debug)]
@@ -57,7 +56,7 @@ pub struct MergeArgs {
 }
 
 #[derive(clap::Args, Debug)]
-pub struct RunArgs {
+pub struct SweepArgs {
     /// The system: an .ssp archive, an unpacked SSP directory or a SystemStructure.ssd.
     #[arg(required = true)]
     pub system: Option<PathBuf>,
@@ -71,20 +70,8 @@ pub struct RunArgs {
     /// A metric column (repeatable; default: all).
     #[arg(long = "metric", value_name = "NAME")]
     pub metrics: Vec<String>,
-    /// Fixed override for every run, INSTANCE.NAME=VALUE (applied before the grid's values).
-    #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
-    pub params: Vec<String>,
     #[command(flatten)]
-    pub partner: crate::run::PartnerArgs,
-    /// Apply the parameter bindings whose ssv:ParameterSet has this name.
-    #[arg(long, value_name = "NAME")]
-    pub parameter_set: Option<String>,
-    /// Stop time in s (default: the SSD's DefaultExperiment).
-    #[arg(long)]
-    pub stop_time: Option<f64>,
-    /// Communication step in s (default: the SSD's baseStepSize).
-    #[arg(long)]
-    pub step: Option<f64>,
+    pub run: crate::run_args::RunArgs,
     /// Complete strides, counted from the end, the metrics average over.
     #[arg(long, default_value_t = 15)]
     pub average_last: usize,
@@ -126,13 +113,13 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
-fn run_sweep(args: RunArgs) -> Result<()> {
+fn run_sweep(args: SweepArgs) -> Result<()> {
     let system = args.system.context("the system is required")?;
     let Some(out) = args.out else {
         bail!("--out RUNS.csv is required");
     };
     let mut paths = sweep_paths(&system, &out, args.parquet.as_deref(), args.plot.as_deref());
-    args.partner.inputs(&mut paths);
+    args.run.partner.inputs(&mut paths);
     paths.check()?;
     // The analysis would quietly average one stride for 0; the demo refuses it too.
     if args.average_last == 0 {
@@ -151,19 +138,7 @@ fn run_sweep(args: RunArgs) -> Result<()> {
             .map(|m| m.parse())
             .collect::<Result<Vec<Metric>>>()?
     };
-    let mut base = RunOptions {
-        stop_time: args.stop_time,
-        step: args.step,
-        params: args.params,
-        parameter_set: args.parameter_set,
-        record: None,
-        coupling: Coupling::Jacobi,
-        progress: false,
-        echo_log: false,
-        rollback: None,
-        keep_units: false,
-        substitute: args.partner.substitute()?,
-    };
+    let mut base = args.run.batch_options()?;
     legsim_cosim::check_options(&base)?;
     let package = legsim_cosim::Package::open(&system)
         .with_context(|| format!("cannot open the system {}", system.display()))?;

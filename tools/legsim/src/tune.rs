@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use legsim_cosim::{Coupling, Package, RunOptions};
+use legsim_cosim::Package;
 use legsim_sweep::tune::{Bound, Criterion, Reference, Target, Tune, WINTER_BODY_MASS};
 use legsim_sweep::tuned;
 
@@ -56,20 +56,8 @@ pub struct Args {
     /// Least swing foot clearance in m (criterion target).
     #[arg(long, default_value_t = 0.01)]
     pub clearance: f64,
-    /// Fixed override for every run, INSTANCE.NAME=VALUE (applied before the tuned values).
-    #[arg(long = "param", value_name = "INSTANCE.NAME=VALUE")]
-    pub params: Vec<String>,
     #[command(flatten)]
-    pub partner: crate::run::PartnerArgs,
-    /// Apply the parameter bindings whose ssv:ParameterSet has this name.
-    #[arg(long, value_name = "NAME")]
-    pub parameter_set: Option<String>,
-    /// Stop time in s (default: the SSD's DefaultExperiment).
-    #[arg(long)]
-    pub stop_time: Option<f64>,
-    /// Communication step in s (default: the SSD's baseStepSize).
-    #[arg(long)]
-    pub step: Option<f64>,
+    pub run: crate::run_args::RunArgs,
     /// Complete strides, counted from the end, the analysis averages over.
     #[arg(long, default_value_t = 15)]
     pub average_last: usize,
@@ -171,7 +159,7 @@ fn target(args: &Args) -> Result<Target> {
 fn tune_paths(args: &Args, tune: &Tune) -> legsim_cosim::output::Paths {
     let mut paths = legsim_cosim::output::Paths::new();
     paths.input("the system", &args.system);
-    args.partner.inputs(&mut paths);
+    args.run.partner.inputs(&mut paths);
     if let Some(reference) = &args.reference {
         paths.input("--reference", reference);
     }
@@ -196,19 +184,7 @@ pub fn run(args: Args) -> Result<()> {
         system: args.system.clone(),
         bounds: args.tune.clone(),
         target: target(&args)?,
-        base: RunOptions {
-            stop_time: args.stop_time,
-            step: args.step,
-            params: args.params.clone(),
-            parameter_set: args.parameter_set.clone(),
-            record: None,
-            coupling: Coupling::Jacobi,
-            progress: false,
-            echo_log: false,
-            rollback: None,
-            keep_units: false,
-            substitute: args.partner.substitute()?,
-        },
+        base: args.run.batch_options()?,
         average_last: args.average_last,
         max_iters: args.max_iters,
         tolerance: args.tolerance,
@@ -227,8 +203,8 @@ pub fn run(args: Args) -> Result<()> {
     let report = tuned::run_with_history(&tune, &history_path)?;
     let sets = tuned::tuned_sets(
         &package,
-        args.parameter_set.as_deref(),
-        &args.params,
+        args.run.parameter_set.as_deref(),
+        &args.run.params.params,
         &tune,
         &report,
     )?;

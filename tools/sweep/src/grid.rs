@@ -10,6 +10,7 @@
 //! in command-line order); run indices count from 0.
 
 use anyhow::{Context, Result, bail};
+use legsim_cosim::params::ParamOverride;
 
 /// Relative tolerance (in steps) for including `HI`.
 const HI_TOLERANCE: f64 = 1e-6;
@@ -164,13 +165,13 @@ impl Grid {
     }
 
     /// `--param` overrides of run `index`.
-    pub fn assignments(&self, index: usize) -> Option<Vec<String>> {
+    pub fn assignments(&self, index: usize) -> Option<Vec<ParamOverride>> {
         let values = self.point(index)?;
         Some(
             self.axes
                 .iter()
                 .zip(values)
-                .map(|(a, v)| format!("{}={}", a.name, value_text(v)))
+                .map(|(a, v)| ParamOverride::new(&a.name, value_text(v)))
                 .collect(),
         )
     }

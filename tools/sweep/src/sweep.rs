@@ -9,6 +9,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, anyhow, bail};
+use legsim_cosim::params::ParamOverride;
 use legsim_cosim::{Package, RunOptions};
 use rayon::prelude::*;
 
@@ -119,7 +120,8 @@ impl Sweep {
         // The grid point in the error: it is what the user typed (--grid) and can change.
         let point = || {
             let values = self.grid.assignments(index).unwrap_or_default();
-            format!("--grid point {}", values.join(" "))
+            let texts: Vec<&str> = values.iter().map(ParamOverride::as_str).collect();
+            format!("--grid point {}", texts.join(" "))
         };
         let cycle =
             simulate(package, &self.options(index)?, self.average_last).with_context(point)?;

@@ -30,6 +30,7 @@ use anyhow::{Context, Result, bail};
 use argmin::core::{CostFunction, Executor, State, TerminationStatus};
 use argmin::solver::neldermead::NelderMead;
 use legsim_cosim::RunOptions;
+use legsim_cosim::params::ParamOverride;
 use legsim_gait::GaitCycle;
 
 use crate::stage::Staged;
@@ -328,14 +329,15 @@ impl Problem<'_, '_> {
             return Ok(j);
         }
         let mut options = self.tune.base.clone();
-        let point: Vec<String> = self
+        let point: Vec<ParamOverride> = self
             .tune
             .bounds
             .iter()
             .zip(params)
-            .map(|(b, &v)| format!("{}={}", b.name, crate::grid::value_text(v)))
+            .map(|(b, &v)| ParamOverride::new(&b.name, crate::grid::value_text(v)))
             .collect();
         options.params.extend(point.iter().cloned());
+        let point: Vec<&str> = point.iter().map(ParamOverride::as_str).collect();
         let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             // The point in the error: its values come from the --tune bounds the user typed.
             let cycle = simulate(self.staged.package(0), &options, self.tune.average_last)

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use legsim_cosim::Package;
+use legsim_cosim::params::ParamOverride;
 use legsim_cosim::ssp::{Parameter, ParameterValue};
 
 use crate::tune::{Target, Tune, TuneReport, history_writer};
@@ -14,10 +15,10 @@ use crate::tune::{Target, Tune, TuneReport, history_writer};
 /// Checks every fixed `--param` and every `--tune` name (at its start value) against the FMUs
 /// of `package`, so that a typo fails before the first evaluation.
 pub fn check_names(tune: &Tune, package: &Package) -> Result<()> {
-    let start: Vec<String> = tune
+    let start: Vec<ParamOverride> = tune
         .bounds
         .iter()
-        .map(|b| format!("{}={}", b.name, b.start.unwrap_or(0.5 * (b.lo + b.hi))))
+        .map(|b| ParamOverride::new(&b.name, b.start.unwrap_or(0.5 * (b.lo + b.hi))))
         .collect();
     legsim_cosim::check_assignments_with(package, &tune.base, &start, "--tune")
         .context("checking the tuned parameters before the first evaluation")
@@ -75,7 +76,7 @@ fn set_or_insert(params: &mut Vec<Parameter>, p: Parameter) {
 pub fn tuned_sets(
     package: &Package,
     parameter_set: Option<&str>,
-    fixed: &[String],
+    fixed: &[ParamOverride],
     tune: &Tune,
     report: &TuneReport,
 ) -> Result<BTreeMap<String, Vec<Parameter>>> {
@@ -113,14 +114,15 @@ pub fn tuned_sets(
 
 /// The fixed override `assignment` (`INSTANCE.NAME=VALUE`) into `params` if it is one of
 /// `instance`'s, typed as the parameter it replaces (a number when new).
-fn set_fixed(params: &mut Vec<Parameter>, instance: &str, assignment: &str) -> Result<()> {
-    let (name, value) = assignment
-        .split_once('=')
-        .with_context(|| format!("--param {assignment:?}: expected INSTANCE.NAME=VALUE"))?;
-    let (i, n) = split(name.trim());
-    if i != instance {
+fn set_fixed(
+    params: &mut Vec<Parameter>,
+    instance: &str,
+    assignment: &ParamOverride,
+) -> Result<()> {
+    let Some(n) = assignment.name_in(instance) else {
         return Ok(());
-    }
+    };
+    let value = assignment.value_text();
     let value = match params.iter().find(|q| q.name == n).map(|q| &q.value) {
         Some(ParameterValue::Integer(_)) => ParameterValue::Integer(value.trim().parse()?),
         Some(ParameterValue::Boolean(_)) => {
@@ -131,7 +133,7 @@ fn set_fixed(params: &mut Vec<Parameter>, instance: &str, assignment: &str) -> R
             value
                 .trim()
                 .parse()
-                .with_context(|| format!("--param {assignment:?}: not a number"))?,
+                .with_context(|| format!("--param {assignment}: not a number"))?,
         ),
     };
     set_or_insert(

@@ -67,8 +67,12 @@ fn the_grid_is_row_major_in_command_line_order() {
     );
     assert_eq!(grid.point(6), None);
     assert_eq!(
-        grid.assignments(3).unwrap(),
-        vec!["a.x=2".to_string(), "b.y=20".to_string()]
+        grid.assignments(3)
+            .unwrap()
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>(),
+        ["a.x=2", "b.y=20"]
     );
 }
 
@@ -180,7 +184,11 @@ fn treadmill_sweep(grid: &[&str]) -> Sweep {
         base: RunOptions {
             stop_time: Some(2.7),
             step: Some(0.001),
-            params: prescribed_limb(),
+            params: legsim_cosim::params::parse_all(
+                prescribed_limb().iter().map(String::as_str),
+                "--param",
+            )
+            .unwrap(),
             ..RunOptions::default()
         },
         jobs: 2,

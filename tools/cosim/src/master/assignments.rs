@@ -7,99 +7,34 @@
 //! them (it has no Configuration Mode).
 
 use anyhow::{Context, Result, bail};
-use fmi2::{Causality, Variability};
 use legsim_import::Component;
-use legsim_import::{ModelDescription, ModelVariable, Values};
+use legsim_import::{ModelVariable, Values};
 
 use super::RunOptions;
-use super::buffers::{Kind, element_count, kind_of};
+use super::buffers::{Kind, kind_of};
 use super::members::{Member, member_index, open_members};
 use super::stages::unit_conversion;
-use crate::params::{self, Assignment};
-use crate::ssp::{Package, ParameterValue, SystemStructure};
+use crate::params::{self, Assignment, ParamOverride, typed_value};
+use crate::ssp::{Package, SystemStructure};
 use legsim_import::component::Instance;
 
-fn integer_value(a: &Assignment) -> Result<i32> {
-    let v = match &a.value {
-        ParameterValue::Integer(i) => *i as f64,
-        ParameterValue::Real(r) => *r,
-        ParameterValue::Boolean(b) => f64::from(u8::from(*b)),
-        ParameterValue::String(s) => bail!("{:?} is not an Integer", s),
-    };
-    if v.fract() != 0.0 || v < f64::from(i32::MIN) || v > f64::from(i32::MAX) {
-        bail!("{v} is not an Integer");
-    }
-    Ok(v as i32)
-}
-
-fn boolean_value(a: &Assignment) -> Result<bool> {
-    Ok(match &a.value {
-        ParameterValue::Boolean(b) => *b,
-        ParameterValue::Integer(i) if *i == 0 || *i == 1 => *i == 1,
-        ParameterValue::Real(r) if *r == 0.0 || *r == 1.0 => *r == 1.0,
-        other => bail!("{other:?} is not a Boolean"),
+/// The one value of a scalar's typed values of kind `kind` (what [`typed_value`] gives it).
+fn scalar(values: &Values) -> Result<Scalar<'_>> {
+    Ok(match values {
+        Values::Float64(v) if v.len() == 1 => Scalar::Real(v[0]),
+        Values::Int32(v) if v.len() == 1 => Scalar::Int(v[0]),
+        Values::Boolean(v) if v.len() == 1 => Scalar::Bool(v[0]),
+        Values::String(v) if v.len() == 1 => Scalar::Text(&v[0]),
+        other => bail!("{other:?} is not one value of an FMI 2.0 type"),
     })
 }
 
-/// The text for a String variable: a `--param` value as written, or an `ssv:String`; a
-/// number or Boolean of an `.ssv` is refused (its type says it is not a text).
-fn text_value(a: &Assignment) -> Result<&str> {
-    if let Some(raw) = &a.raw {
-        return Ok(raw);
-    }
-    match &a.value {
-        ParameterValue::String(s) => Ok(s),
-        other => bail!("{other:?} is not a String"),
-    }
-}
-
-/// The text of `a` for a variable of another FMI 3.0 type or an array: a `--param` value as
-/// written, or an `.ssv` value printed as FMI 3.0 writes a start value.
-fn start_text(a: &Assignment) -> String {
-    if let Some(raw) = &a.raw {
-        return raw.clone();
-    }
-    match &a.value {
-        ParameterValue::Real(r) => format!("{r:?}"),
-        ParameterValue::Integer(i) => i.to_string(),
-        ParameterValue::Boolean(b) => b.to_string(),
-        ParameterValue::String(s) => s.clone(),
-    }
-}
-
-/// The values of `a` for `var` (of `d`), an array's elements from its space-separated text;
-/// the error says which element is wrong, or how many were expected.
-fn other_values(a: &Assignment, var: &ModelVariable, d: &ModelDescription) -> Result<Values> {
-    let count = element_count(var, d)?;
-    let text = start_text(a);
-    let mut values = Values::new(var.scalar_type, count).context("a Clock has no value")?;
-    let elements: Vec<&str> = if var.dimensions.is_empty() {
-        vec![text.as_str()]
-    } else {
-        text.split_whitespace().collect()
-    };
-    if elements.len() != count {
-        bail!(
-            "{} values given for an array of {count} ({:?}); give one per element, separated \
-             by spaces",
-            elements.len(),
-            d.shape(var)?
-        );
-    }
-    for (i, element) in elements.iter().enumerate() {
-        values
-            .parse_into(i, element)
-            .map_err(|why| anyhow::anyhow!("{why}"))?;
-    }
-    Ok(values)
-}
-
-fn real_value(a: &Assignment) -> Result<f64> {
-    Ok(match &a.value {
-        ParameterValue::Real(r) => *r,
-        ParameterValue::Integer(i) => *i as f64,
-        other => bail!("{other:?} is not a Real"),
-    })
+/// A scalar value of [`Kind::Real`], [`Kind::Int`], [`Kind::Bool`] or [`Kind::Text`].
+enum Scalar<'a> {
+    Real(f64),
+    Int(i32),
+    Bool(bool),
+    Text(&'a str),
 }
 
 /// Checks, without instantiating anything, that every parameter binding of the selected set
@@ -115,7 +50,7 @@ pub fn check_assignments(package: &Package, options: &RunOptions) -> Result<()> 
 pub fn check_assignments_with(
     package: &Package,
     options: &RunOptions,
-    extra: &[String],
+    extra: &[ParamOverride],
     option: &str,
 ) -> Result<()> {
     let members = open_members(package, options.substitute.as_ref())?;
@@ -139,35 +74,15 @@ pub fn check_assignments_with(
 /// Whether `a` is a binding's parameter that the FMU in its component's place lacks: not set
 /// (the binding was written for the FMU it replaces). A `--param` is never skipped.
 fn skipped(member: &Member, a: &Assignment) -> bool {
-    let from_binding = a.raw.is_none();
-    member.substitute.is_some() && from_binding && member.variable(&a.variable).is_err()
+    member.substitute.is_some() && !a.is_override() && member.variable(&a.variable).is_err()
 }
 
-/// The variable `a` sets, if it can be set to `a`'s value.
-fn settable<'m>(member: &'m Member, a: &Assignment) -> Result<(Kind, &'m ModelVariable)> {
+/// The variable `a` sets and `a`'s value typed by it, if it can be set to that value.
+fn settable<'m>(member: &'m Member, a: &Assignment) -> Result<(Kind, &'m ModelVariable, Values)> {
     let context = || format!("{}: {}.{}", a.origin, a.instance, a.variable);
     let d = member.description();
-    let Some(index) = d.variable_index(member.fmu_name(&a.variable)) else {
-        bail!(
-            "{}: instance {} ({}) has no variable {:?}; its parameters and inputs are: {}",
-            context(),
-            member.name,
-            d.model_name,
-            a.variable,
-            settable_names(d)
-        );
-    };
-    let var = &d.variables[index];
-    if !matches!(var.causality, Causality::Parameter | Causality::Input)
-        || var.variability == Variability::Constant
-    {
-        bail!(
-            "{}: not settable (causality {:?}, variability {:?})",
-            context(),
-            var.causality,
-            var.variability
-        );
-    }
+    let var = params::settable_variable(d, &member.name, &a.variable, member.fmu_name(&a.variable))
+        .with_context(|| a.origin.clone())?;
     if var.structural {
         bail!(
             "{}: a structural parameter (it sizes arrays): legsim's master takes array sizes \
@@ -177,31 +92,8 @@ fn settable<'m>(member: &'m Member, a: &Assignment) -> Result<(Kind, &'m ModelVa
         );
     }
     let kind = kind_of(var, d).with_context(context)?;
-    match kind {
-        Kind::Real => real_value(a).map(drop),
-        Kind::Int => integer_value(a).map(drop),
-        Kind::Bool => boolean_value(a).map(drop),
-        Kind::Text => text_value(a).map(drop),
-        Kind::Other(_) => other_values(a, var, d).map(drop),
-    }
-    .with_context(context)?;
-    Ok((kind, var))
-}
-
-/// The names `--param` can set in `d`, for an error message (the first 20, then a count).
-fn settable_names(d: &ModelDescription) -> String {
-    let names: Vec<&str> = d
-        .variables
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
-        .filter(|v| v.variability != Variability::Constant)
-        .map(|v| v.name.as_str())
-        .collect();
-    match names.len() {
-        0 => "none".into(),
-        n if n > 20 => format!("{}, ... ({n} in all)", names[..20].join(", ")),
-        _ => names.join(", "),
-    }
+    let values = typed_value(&a.value, var, d).with_context(context)?;
+    Ok((kind, var, values))
 }
 
 fn apply_assignment(
@@ -212,7 +104,7 @@ fn apply_assignment(
     notes: &mut Vec<String>,
 ) -> Result<()> {
     let context = || format!("{}: {}.{}", a.origin, a.instance, a.variable);
-    let (kind, var) = settable(member, a)?;
+    let (kind, var, values) = settable(member, a)?;
     let vr = [var.value_reference];
     // A substitute's value in the unit of the FMU it replaces, converted into its own.
     let conversion = match (kind, member.replaced_variable(&a.variable), convert_units) {
@@ -221,9 +113,14 @@ fn apply_assignment(
         }
         _ => None,
     };
-    match kind {
-        Kind::Real => {
-            let given = real_value(a).with_context(context)?;
+    if let Kind::Other(_) = kind {
+        return instance
+            .set_values(&vr, &values)
+            .map_err(anyhow::Error::from)
+            .with_context(context);
+    }
+    match scalar(&values).with_context(context)? {
+        Scalar::Real(given) => {
             let value = conversion.map_or(given, |linear| linear.apply(given));
             if conversion.is_some() {
                 notes.push(format!(
@@ -235,15 +132,9 @@ fn apply_assignment(
             }
             instance.set_real(&vr, &[value])
         }
-        Kind::Int => instance.set_integer(&vr, &[integer_value(a).with_context(context)?]),
-        Kind::Bool => {
-            instance.set_boolean(&vr, &[i32::from(boolean_value(a).with_context(context)?)])
-        }
-        Kind::Text => instance.set_string(&vr, &[text_value(a).with_context(context)?.to_string()]),
-        Kind::Other(_) => {
-            let values = other_values(a, var, member.description()).with_context(context)?;
-            instance.set_values(&vr, &values)
-        }
+        Scalar::Int(v) => instance.set_integer(&vr, &[v]),
+        Scalar::Bool(v) => instance.set_boolean(&vr, &[i32::from(v)]),
+        Scalar::Text(v) => instance.set_string(&vr, &[v.to_string()]),
     }
     .map_err(anyhow::Error::from)
     .with_context(context)
@@ -299,67 +190,4 @@ pub(super) fn apply_assignments(
         ));
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn description() -> ModelDescription {
-        ModelDescription::parse_fmi3(
-            r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t">
-  <CoSimulation modelIdentifier="M"/>
-  <ModelVariables>
-    <UInt64 name="n" valueReference="1" causality="structuralParameter" variability="fixed" start="2"/>
-    <Int8 name="i" valueReference="2" causality="parameter" variability="fixed" start="0"/>
-    <Float32 name="a" valueReference="3" causality="parameter" variability="fixed" start="0 0">
-      <Dimension valueReference="1"/>
-    </Float32>
-    <Binary name="b" valueReference="4" causality="parameter" variability="fixed"/>
-  </ModelVariables>
-</fmiModelDescription>"#,
-        )
-        .unwrap()
-    }
-
-    fn given(value: ParameterValue, raw: Option<&str>) -> Assignment {
-        Assignment {
-            instance: "m".into(),
-            variable: "v".into(),
-            value,
-            origin: "test".into(),
-            raw: raw.map(str::to_owned),
-        }
-    }
-
-    #[test]
-    fn other_types_take_ssv_values_and_arrays_a_value_per_element() {
-        let d = description();
-        let (i, a, b) = (&d.variables[1], &d.variables[2], &d.variables[3]);
-        let whole = given(ParameterValue::Real(-3.0), None);
-        assert_eq!(other_values(&whole, i, &d).unwrap(), Values::Int8(vec![-3]));
-        let half = given(ParameterValue::Real(0.5), None);
-        assert!(
-            other_values(&half, i, &d)
-                .unwrap_err()
-                .to_string()
-                .contains("Int8")
-        );
-        let pair = given(ParameterValue::String("0.5 -1".into()), Some("0.5 -1"));
-        assert_eq!(
-            other_values(&pair, a, &d).unwrap(),
-            Values::Float32(vec![0.5, -1.0])
-        );
-        let one = given(ParameterValue::Real(0.5), Some("0.5"));
-        let why = other_values(&one, a, &d).unwrap_err().to_string();
-        assert!(
-            why.contains("1 values given for an array of 2 ([2])"),
-            "{why}"
-        );
-        let hex = given(ParameterValue::String("BEEF".into()), None);
-        assert_eq!(
-            other_values(&hex, b, &d).unwrap(),
-            Values::Binary(vec![vec![0xbe, 0xef]])
-        );
-    }
 }

@@ -37,7 +37,7 @@ pub(super) struct Group {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) enum Kind {
+pub(crate) enum Kind {
     Real,
     Int,
     Bool,
@@ -66,7 +66,7 @@ impl Slot {
 /// The group of `variable` of `d`: FMI 2.0's types and FMI 3.0's scalar Float64, Int32,
 /// Boolean and String in their own; every other FMI 3.0 type, Enumeration included (an
 /// `Int64` there), and every array in [`Kind::Other`]. A Clock has no value to move.
-pub(super) fn kind_of(variable: &ModelVariable, d: &ModelDescription) -> Result<Kind> {
+pub(crate) fn kind_of(variable: &ModelVariable, d: &ModelDescription) -> Result<Kind> {
     let fmi3 = d.fmi_version.starts_with("3.");
     let ty = variable.scalar_type;
     Ok(match ty {
@@ -90,7 +90,7 @@ pub(super) fn kind_of(variable: &ModelVariable, d: &ModelDescription) -> Result<
 }
 
 /// The number of values `variable` has: 1 for a scalar, its elements for an array.
-pub(super) fn element_count(variable: &ModelVariable, d: &ModelDescription) -> Result<usize> {
+pub(crate) fn element_count(variable: &ModelVariable, d: &ModelDescription) -> Result<usize> {
     Ok(d.shape(variable)?.iter().product())
 }
 

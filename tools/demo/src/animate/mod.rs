@@ -60,7 +60,7 @@ struct View {
 pub fn write_stride_figures(
     out: &Path,
     runs: &[(&str, &Table)],
-    params: &[String],
+    params: &[legsim_cosim::params::ParamOverride],
 ) -> Result<Option<Vec<PathBuf>>> {
     if runs.is_empty() {
         eprintln!("legsim demo: no stride animations: no run completed a stride");
@@ -234,7 +234,7 @@ mod tests {
             .collect();
         let runs: Vec<(&str, &Table)> = sets.iter().map(String::as_str).zip(&tables).collect();
         // The prescribed limb's figures (the demo's default subject is drawn whole, below).
-        write_stride_figures(dir.path(), &runs, &["plant.subject=0".to_owned()]).unwrap();
+        write_stride_figures(dir.path(), &runs, &["plant.subject=0".parse().unwrap()]).unwrap();
         for set in &sets {
             let gif = dir.path().join(format!("stride_{set}.gif"));
             let bytes = std::fs::read(&gif).unwrap();
@@ -258,7 +258,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let path = results_path(dir.path(), "A");
         synthetic_csv(&path, 3, None);
-        let params = vec!["plant.subject=2".to_owned()];
+        let params = vec!["plant.subject=2".parse().unwrap()];
         let figure = Figure::of(&configured_plant(&params).unwrap());
         assert!(matches!(figure, Figure::WholeBody(_)));
         let stride = load_last_stride(&path, "A", &figure).unwrap();
@@ -310,14 +310,18 @@ mod tests {
     #[test]
     fn user_plant_parameters_move_the_chain() {
         let nominal = configured_plant(&[]).unwrap().physics().chain();
-        let params = vec![
-            "plant.limb_length_offset=0.05".to_owned(),
-            "controller.stride_period=1.2".to_owned(),
-            "plant.not_a_variable=1".to_owned(),
-        ];
+        let params = legsim_cosim::params::parse_all(
+            [
+                "plant.limb_length_offset=0.05",
+                "controller.stride_period=1.2",
+                "plant.not_a_variable=1",
+            ],
+            "--param",
+        )
+        .unwrap();
         let longer = configured_plant(&params).unwrap().physics().chain();
         assert!((longer.shank_length - nominal.shank_length - 0.05).abs() < 1e-9);
-        let bad = configured_plant(&["plant.body_mass=heavy".to_owned()]).unwrap_err();
+        let bad = configured_plant(&["plant.body_mass=heavy".parse().unwrap()]).unwrap_err();
         assert!(format!("{bad:#}").contains("body_mass"), "{bad:#}");
     }
 

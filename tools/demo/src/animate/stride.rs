@@ -66,7 +66,7 @@ pub(super) fn is_missing_column(e: &anyhow::Error) -> bool {
 
 /// The demo's plant: its protocol's body and subject, then every user `--param
 /// plant.NAME=VALUE` that is a plant parameter ([`crate::simulate::plant_config`]).
-pub fn configured_plant(params: &[String]) -> Result<Plant> {
+pub fn configured_plant(params: &[legsim_cosim::params::ParamOverride]) -> Result<Plant> {
     crate::plant_params::configured_plant("plant", &crate::simulate::plant_config(params))
 }
 
