@@ -238,6 +238,7 @@ pub(crate) struct Metadata<'a> {
     sets: Vec<String>,
     strides_simulated: Option<usize>,
     average_last: usize,
+    /// The configured plant's belt speed (the paper's unless a `--param` sets it).
     belt_speed_m_per_s: f64,
     /// The paper's stride period (s); each run's own is in `walks` (the neuromuscular subject's
     /// is synchronised with its stride, `subject`).
@@ -307,7 +308,7 @@ pub(crate) fn write_summary(path: &Path, options: &DemoOptions, analysis: &Analy
             sets: options.sets.clone(),
             strides_simulated: simulated.then_some(options.strides),
             average_last: options.average_last,
-            belt_speed_m_per_s: BELT_SPEED,
+            belt_speed_m_per_s: analysis.walk.belt_speed,
             stride_period_s: STRIDE_PERIOD,
             synchronisation: subject::SYNCHRONISATION,
             step_s: STEP,

@@ -12,6 +12,7 @@ use legsim_cosim::params::ParamOverride;
 use legsim_gait::Table;
 use legsim_gait::normative::{SpeedGroup, nondimensional_speed};
 use legsim_gait::report::{PlantReport, Subject};
+use prosthesis_plant::gait_reference::Pattern;
 use serde::Serialize;
 
 use super::{BELT_SPEED, BODY_HEIGHT, BODY_MASS};
@@ -39,10 +40,14 @@ pub fn normative_walk(params: &[ParamOverride]) -> Result<NormativeWalk> {
     let plant = crate::animate::configured_plant(params)?;
     let value = |name| crate::plant_params::value_of(&plant, name);
     let belt_speed = value("belt_speed").unwrap_or(BELT_SPEED);
-    let group = match value("gait_pattern") {
-        Some(1.0) => SpeedGroup::VerySlow,
-        Some(2.0) => SpeedGroup::Slow,
-        _ => SpeedGroup::matching(nondimensional_speed(belt_speed, BODY_HEIGHT)),
+    let pattern = value("gait_pattern").and_then(|code| Pattern::from_code(code as i64));
+    let group = match pattern {
+        Some(Pattern::SchwartzVerySlow) => SpeedGroup::VerySlow,
+        Some(Pattern::SchwartzSlow) => SpeedGroup::Slow,
+        // Winter's adult stride is no Schwartz group: the belt speed chooses.
+        Some(Pattern::Winter) | None => {
+            SpeedGroup::matching(nondimensional_speed(belt_speed, BODY_HEIGHT))
+        }
     };
     Ok(NormativeWalk { group, belt_speed })
 }
