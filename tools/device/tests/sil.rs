@@ -351,4 +351,18 @@ fn parameters_from_an_ssv_reach_the_controller() {
     let (stop, reset) = flags();
     let err = legsim_device::run_with(&settings(&args), stop, reset).unwrap_err();
     assert!(format!("{err:#}").contains("no_such_parameter"), "{err:#}");
+
+    // Typed as `legsim run --param` types it: by the variable's declared type, the
+    // `controller.` prefix of the treadmill's name taken.
+    for (text, why) in [
+        ("controller.torque_limit=fast", "\"fast\" is not a Real"),
+        ("n_sections=2.5", "2.5 is not an Integer"),
+    ] {
+        let mut args = sil_args();
+        args.param = vec![text.parse().unwrap()];
+        let (stop, reset) = flags();
+        let err = legsim_device::run_with(&settings(&args), stop, reset).unwrap_err();
+        let err = format!("{err:#}");
+        assert!(err.contains(text) && err.contains(why), "{err}");
+    }
 }
