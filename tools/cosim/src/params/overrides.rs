@@ -234,8 +234,8 @@ fn number_text(text: &str, what: &str) -> Result<f64> {
 
 fn boolean_text(text: &str) -> Result<bool> {
     match number_text(text, "a Boolean (true or false)")? {
-        v if v == 1.0 => Ok(true),
-        v if v == 0.0 => Ok(false),
+        1.0 => Ok(true),
+        0.0 => Ok(false),
         _ => bail!("{:?} is not a Boolean (true or false)", text.trim()),
     }
 }
