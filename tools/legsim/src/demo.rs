@@ -46,7 +46,7 @@ pub struct Args {
     #[arg(long, value_name = "FILE.ssp", conflicts_with_all = ["no_build", "from_csv"])]
     pub ssp: Option<PathBuf>,
     #[command(flatten)]
-    pub params: crate::run::ParamArgs,
+    pub params: crate::run_args::ParamArgs,
     #[command(flatten)]
     pub partner: crate::run::PartnerArgs,
 }

@@ -6,8 +6,6 @@ use std::path::{Path, PathBuf};
 use legsim_cosim::output::Paths;
 use legsim_cosim::{Coupling, Package, Rollback, RunOptions};
 
-pub use crate::run_args::ParamArgs;
-
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The system: an .ssp archive, an unpacked SSP directory or a SystemStructure.ssd; or one
