@@ -7,9 +7,9 @@
 use std::sync::OnceLock;
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_model::{Causality, Logger, Model, Status};
 use legsim_cosim::params::{Given, ParamOverride, last_of, typed_value};
 use legsim_import::{ModelDescription, ModelVariable, Value};
+use legsim_model::{Causality, Logger, Model, Status};
 use prosthesis_plant::Plant;
 
 /// A plant with every override of `params` that names a plant parameter of `instance` set

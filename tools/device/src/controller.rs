@@ -4,12 +4,12 @@ use legsim_import::Component;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_model::Causality;
 use legsim_cosim::params::{Given, ParamOverride, settable_variable, typed_value};
 use legsim_cosim::ssp::parse_ssv;
 use legsim_import::fmi2::Instance;
 use legsim_import::fmu::Fmu;
 use legsim_import::{InstanceOptions, ModelVariable, ScalarType, Value};
+use legsim_model::Causality;
 
 use crate::mapping::{NameMapping, Resolved};
 

@@ -13,8 +13,8 @@ use std::fmt;
 use std::str::FromStr;
 
 use anyhow::{Context, Result, anyhow, bail};
-use legsim_model::{Causality, Variability};
 use legsim_import::{ModelDescription, ModelVariable, Values};
+use legsim_model::{Causality, Variability};
 
 use crate::master::{Kind, element_count, kind_of};
 use crate::ssp::ParameterValue;
