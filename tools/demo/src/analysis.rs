@@ -158,7 +158,7 @@ pub(crate) fn analyse_runs(
         reports: BTreeMap::new(),
         tables: BTreeMap::new(),
     };
-    let group = report::normative_walk(&options.params)?.group;
+    let normative = report::normative_walk(&options.params)?;
     for run in simulate::runs(options)? {
         let Some(table) = tables.remove(&run.name) else {
             continue;
@@ -190,7 +190,7 @@ pub(crate) fn analyse_runs(
                 cycle.strides_used
             );
         }
-        let plant_report = report::report(&table, options.average_last, group)
+        let plant_report = report::report(&table, options.average_last, &normative)
             .with_context(|| format!("plant report of {}", path.display()))?;
         runs.reports.insert(name.clone(), plant_report);
         if let Some(rms) = phase_rms {

@@ -17,14 +17,17 @@ use serde::Serialize;
 
 use super::{BELT_SPEED, BODY_HEIGHT, BODY_MASS};
 
-/// What the demo's runs are compared with: the Schwartz et al. (2008) speed group and the
-/// belt speed it was chosen for, both those of the plant the runs configure.
+/// What the demo's runs are compared with: the Schwartz et al. (2008) speed group, the belt
+/// speed it was chosen for and the body that normalises the report, all those of the plant
+/// the runs configure.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NormativeWalk {
     /// The speed group ([`normative_walk`]).
     pub group: SpeedGroup,
     /// The configured plant's `belt_speed`, m/s.
     pub belt_speed: f64,
+    /// The configured plant's `body_mass` and `body_height`.
+    pub subject: Subject,
 }
 
 /// The normative comparison of runs with the user overrides `params`, asked of the plant they
@@ -40,16 +43,24 @@ pub fn normative_walk(params: &[ParamOverride]) -> Result<NormativeWalk> {
     let plant = crate::animate::configured_plant(params)?;
     let value = |name| crate::plant_params::value_of(&plant, name);
     let belt_speed = value("belt_speed").unwrap_or(BELT_SPEED);
+    let subject = Subject {
+        body_mass_kg: value("body_mass").unwrap_or(BODY_MASS),
+        body_height_m: value("body_height").unwrap_or(BODY_HEIGHT),
+    };
     let pattern = value("gait_pattern").and_then(|code| Pattern::from_code(code as i64));
     let group = match pattern {
         Some(Pattern::SchwartzVerySlow) => SpeedGroup::VerySlow,
         Some(Pattern::SchwartzSlow) => SpeedGroup::Slow,
         // Winter's adult stride is no Schwartz group: the belt speed chooses.
         Some(Pattern::Winter) | None => {
-            SpeedGroup::matching(nondimensional_speed(belt_speed, BODY_HEIGHT))
+            SpeedGroup::matching(nondimensional_speed(belt_speed, subject.body_height_m))
         }
     };
-    Ok(NormativeWalk { group, belt_speed })
+    Ok(NormativeWalk {
+        group,
+        belt_speed,
+        subject,
+    })
 }
 
 /// Why [`normative_walk`]'s group, for `summary.json`.
@@ -59,15 +70,10 @@ pub const GROUP_CHOICE: &str = "the group whose stride the residual limb follows
     Slow's observed 0.234-0.359 and above VerySlow's 0.090-0.226 (ranges from the paper's data \
     addendum, statistics sheet)";
 
-/// The demo's subject (the paper's protocol, passed to the plant explicitly).
-pub const SUBJECT: Subject = Subject {
-    body_mass_kg: BODY_MASS,
-    body_height_m: BODY_HEIGHT,
-};
-
-/// The report on the strides the gait-cycle analysis averages.
-pub fn report(table: &Table, average_last: usize, group: SpeedGroup) -> Result<PlantReport> {
-    legsim_gait::report::plant_report(table, average_last, SUBJECT, group)
+/// The report on the strides the gait-cycle analysis averages, normalised by the walk's
+/// subject and compared with its group.
+pub fn report(table: &Table, average_last: usize, walk: &NormativeWalk) -> Result<PlantReport> {
+    legsim_gait::report::plant_report(table, average_last, walk.subject, walk.group)
 }
 
 /// The normative reference of the report, for the metadata of `summary.json`.
@@ -96,9 +102,9 @@ pub fn normative_reference(walk: NormativeWalk) -> NormativeReference {
                  4.2 (CC-BY-SA): data/schwartz2008_normative_gait.csv, 51 points per stride",
         speed_group: walk.group,
         group_choice: GROUP_CHOICE,
-        nondimensional_speed: nondimensional_speed(walk.belt_speed, BODY_HEIGHT),
-        body_mass_kg: BODY_MASS,
-        body_height_m: BODY_HEIGHT,
+        nondimensional_speed: nondimensional_speed(walk.belt_speed, walk.subject.body_height_m),
+        body_mass_kg: walk.subject.body_mass_kg,
+        body_height_m: walk.subject.body_height_m,
         definitions: "share of the 51 normative points where |simulated mean - normative mean| <= 2 \
                  normative SD; moment = plant.applied_torque / body mass (plantarflexor +), \
                  power = plant.ankle_power / body mass; vertical GRF = plant.grf_y / (body mass \
@@ -293,8 +299,31 @@ mod tests {
     }
 
     #[test]
+    fn the_report_s_body_is_the_plant_s() {
+        let params = legsim_cosim::params::parse_all(
+            ["plant.body_height=1.9", "plant.body_mass=80"],
+            "--param",
+        )
+        .unwrap();
+        let walk = normative_walk(&params).unwrap();
+        assert_eq!(walk.subject.body_height_m, 1.9);
+        assert_eq!(walk.subject.body_mass_kg, 80.0);
+        let r = normative_reference(walk);
+        assert_eq!(
+            r.nondimensional_speed,
+            nondimensional_speed(BELT_SPEED, 1.9)
+        );
+        assert_eq!((r.body_mass_kg, r.body_height_m), (80.0, 1.9));
+        let default = normative_walk(&[]).unwrap().subject;
+        assert_eq!(
+            (default.body_mass_kg, default.body_height_m),
+            (BODY_MASS, BODY_HEIGHT)
+        );
+    }
+
+    #[test]
     fn absent_signals_print_as_n_a() {
-        let r = report(&synthetic_table(6, 0.0), 15, SpeedGroup::Slow).unwrap();
+        let r = report(&synthetic_table(6, 0.0), 15, &normative_walk(&[]).unwrap()).unwrap();
         let text = table([("A", &r), ("B_phase_mode", &r)], SpeedGroup::Slow);
         assert!(text.contains("Slow"), "{text}");
         let lines: Vec<&str> = text.lines().collect();
@@ -331,7 +360,12 @@ mod tests {
         columns.push((col::STOP_TORQUE.into(), flag(|s| s > 0.8, 20.0)));
         columns.push((col::DRIVE_LIMITED.into(), flag(|s| s < 0.1, 1.0)));
         columns.push((col::GRF_Y.into(), flag(|s| s < 0.6, 667.08)));
-        let r = report(&Table::from_columns(columns).unwrap(), 15, SpeedGroup::Slow).unwrap();
+        let r = report(
+            &Table::from_columns(columns).unwrap(),
+            15,
+            &normative_walk(&[]).unwrap(),
+        )
+        .unwrap();
         assert_eq!(r.limits.peak_stop_torque_nm, Some(20.0));
         let grf = r.vertical_grf_bw.unwrap();
         assert!((grf.first_hump.value - 1.0).abs() < 1e-3, "{grf:?}");
