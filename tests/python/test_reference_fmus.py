@@ -231,7 +231,7 @@ def test_feedthrough_with_every_input_set(legsim, tmp_path, monkeypatch, version
     ("Int8_input=128", '"128" is not a value of type Int8'),
     ("UInt16_input=-1", '"-1" is not a value of type UInt16'),
     ("Binary_input=abc", '"abc" is not a Binary value'),
-    ("Boolean_input=maybe", '"maybe") is not a Boolean'),
+    ("Boolean_input=maybe", '"maybe" is not a Boolean (true or false)'),
 ])
 def test_feedthrough_refuses_a_value_outside_its_type(legsim, param, refusal):
     fmu = reference_fmu("fmi3", "Feedthrough")

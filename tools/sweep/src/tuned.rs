@@ -113,7 +113,8 @@ pub fn tuned_sets(
 }
 
 /// The fixed override `assignment` (`INSTANCE.NAME=VALUE`) into `params` if it is one of
-/// `instance`'s, typed as the parameter it replaces (a number when new).
+/// `instance`'s, typed as the parameter it replaces (a Real when new) by the one reading of
+/// `--param` ([`ParamOverride::as_set_value`]).
 fn set_fixed(
     params: &mut Vec<Parameter>,
     instance: &str,
@@ -122,20 +123,10 @@ fn set_fixed(
     let Some(n) = assignment.name_in(instance) else {
         return Ok(());
     };
-    let value = assignment.value_text();
-    let value = match params.iter().find(|q| q.name == n).map(|q| &q.value) {
-        Some(ParameterValue::Integer(_)) => ParameterValue::Integer(value.trim().parse()?),
-        Some(ParameterValue::Boolean(_)) => {
-            ParameterValue::Boolean(matches!(value.trim(), "true" | "1"))
-        }
-        Some(ParameterValue::String(_)) => ParameterValue::String(value.to_string()),
-        _ => ParameterValue::Real(
-            value
-                .trim()
-                .parse()
-                .with_context(|| format!("--param {assignment}: not a number"))?,
-        ),
-    };
+    let like = params.iter().find(|q| q.name == n).map(|q| &q.value);
+    let value = assignment
+        .as_set_value(like)
+        .with_context(|| format!("--param {assignment}"))?;
     set_or_insert(
         params,
         Parameter {

@@ -71,6 +71,21 @@ impl ParamOverride {
     pub fn typed(&self, var: &ModelVariable, d: &ModelDescription) -> Result<Values> {
         typed_text(self.value_text(), var, d)
     }
+
+    /// The value as a parameter set's value of `like`'s type, by the module's rules (a Real
+    /// when `like` is `None`): what replaces a `.ssv` parameter it overrides, read as the
+    /// master read the override against the variable.
+    pub fn as_set_value(&self, like: Option<&ParameterValue>) -> Result<ParameterValue> {
+        let text = self.value_text();
+        Ok(match like {
+            Some(ParameterValue::Integer(_)) => ParameterValue::Integer(i64::from(integer_number(
+                number_text(text, "an Integer")?,
+            )?)),
+            Some(ParameterValue::Boolean(_)) => ParameterValue::Boolean(boolean_text(text)?),
+            Some(ParameterValue::String(_)) => ParameterValue::String(text.to_owned()),
+            Some(ParameterValue::Real(_)) | None => ParameterValue::Real(real_text(text)?),
+        })
+    }
 }
 
 impl FromStr for ParamOverride {
@@ -376,6 +391,30 @@ mod tests {
             "plant.subject=2"
         );
         assert_eq!(ParamOverride::new("x=y", 2).target(), "x");
+    }
+
+    #[test]
+    fn a_set_value_is_read_as_the_variable_would_be() {
+        let set = |text: &str, like: Option<ParameterValue>| {
+            ParamOverride::new("m.x", text).as_set_value(like.as_ref())
+        };
+        use ParameterValue::{Boolean, Integer, Real, String as Text};
+        assert_eq!(set("3.0", Some(Integer(1))).unwrap(), Integer(3));
+        assert_eq!(set("true", Some(Integer(0))).unwrap(), Integer(1));
+        assert_eq!(set("1", Some(Boolean(false))).unwrap(), Boolean(true));
+        assert_eq!(set("2", None).unwrap(), Real(2.0));
+        assert_eq!(
+            set(" a b", Some(Text(String::new()))).unwrap(),
+            Text(" a b".into())
+        );
+        for (text, like, why) in [
+            ("2.5", Some(Integer(1)), "not an Integer"),
+            ("yes", Some(Boolean(true)), "not a Boolean"),
+            ("fast", Some(Real(1.0)), "not a Real"),
+        ] {
+            let e = format!("{:#}", set(text, like).unwrap_err());
+            assert!(e.contains(why), "{e}");
+        }
     }
 
     #[test]
